@@ -1,0 +1,219 @@
+"""The case schema: defaults, validation, resolution, hashing, flattening to attributes.
+
+One case is a plain nested dict (a YAML file on disk). It is validated once, at the
+edge (CLI, Snakemake rule, :func:`gwpaper.solve`); everything downstream takes the
+resolved dict and trusts it.
+
+Defaults are the paper's Chapter 3 values (Sec. 3.3): mu = 0.20, eta = 0.1,
+f_k1 = 0.05, f_k2 = 0.20, f_g = 0.01, f_c = 0.02, xi = 0.01, q0/L^3 = 0.0625e-6,
+Delta_c/L = 2.5, two units at l/L = 0.5, f_v = 0.08.
+
+Choices the paper leaves open (written down here, used everywhere):
+- ``beam.modes = 6``: the paper does not state its number of modes; six covers the
+  first three antisymmetric and three symmetric modes of the two-span beam.
+- ``tau_end``: the last unit leaves the beam, plus 0.5 (free vibration afterwards, the
+  paper notes the peak beam acceleration occurs after the vehicles left the span).
+- ``eta = 0.1`` (Chapter 3) rather than the conference paper's "eta = 0.1 mu".
+"""
+from __future__ import annotations
+
+import copy
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from .errors import InputError
+
+DEFAULT_CASE: dict[str, Any] = {
+    "beam": {"spans": 2, "modes": 6, "damping": 0.01, "response_method": "modal"},
+    "vehicles": {
+        "count": 2,
+        "length": 0.5,
+        "positions": None,
+        "mu": 0.2,
+        "eta": 0.1,
+        "f_k1": 0.05,
+        "f_k2": 0.20,
+        "f_c": 0.02,
+    },
+    "f_v": 0.08,
+    "f_g": 0.01,
+    "roughness": {"q0_L3": 0.0625e-6, "dc_L": 2.5},
+    "approach": "smooth",
+    "tau_end": None,
+    "output_points": 1001,
+    "solver": {"integrator": "magnus", "max_step": 0.004, "rtol": 1e-9},
+}
+
+UNIT_PARAMETERS = ("mu", "eta", "f_k1", "f_k2", "f_c")
+#: field -> (lower, upper, lower_inclusive, upper_inclusive, text for the message)
+_RANGES = {
+    "mu": (0.0, math.inf, False, False, "> 0"),
+    "eta": (0.0, math.inf, False, False, "> 0"),
+    "f_k1": (0.0, math.inf, False, False, "> 0"),
+    "f_k2": (0.0, math.inf, False, False, "> 0"),
+    "f_c": (0.0, math.inf, True, False, ">= 0"),
+}
+
+
+def _is_number(x: Any) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _number(value: Any, field: str, lo: float, hi: float, lo_inc: bool, hi_inc: bool, text: str) -> float:
+    if not _is_number(value):
+        raise InputError(f"{field}: expected a number ({text}), got {value!r}")
+    ok_lo = value >= lo if lo_inc else value > lo
+    ok_hi = value <= hi if hi_inc else value < hi
+    if not (ok_lo and ok_hi):
+        raise InputError(f"{field}: {value!r} is out of range; allowed {text}")
+    return float(value)
+
+
+def _integer(value: Any, field: str, lo: int, allowed: tuple[int, ...] | None = None) -> int:
+    if isinstance(value, bool) or not (isinstance(value, int) or (_is_number(value) and float(value).is_integer())):
+        raise InputError(f"{field}: expected an integer, got {value!r}")
+    value = int(value)
+    if allowed is not None and value not in allowed:
+        raise InputError(f"{field}: {value!r} is not allowed; allowed values {list(allowed)}")
+    if value < lo:
+        raise InputError(f"{field}: {value!r} is out of range; allowed >= {lo}")
+    return value
+
+
+def _merge(defaults: dict, given: dict, prefix: str = "") -> dict:
+    if not isinstance(given, dict):
+        raise InputError(f"{prefix.rstrip('.') or 'case'}: expected a mapping, got {given!r}")
+    out = copy.deepcopy(defaults)
+    for key, value in given.items():
+        field = f"{prefix}{key}"
+        if key not in defaults:
+            raise InputError(f"{field}: unknown key; allowed keys {sorted(defaults)}")
+        if isinstance(defaults[key], dict):
+            out[key] = _merge(defaults[key], value if value is not None else {}, f"{field}.")
+        else:
+            out[key] = value
+    return out
+
+
+def read_case_file(path: str | Path) -> dict:
+    """Read a YAML case file (an empty file is the default case)."""
+    path = Path(path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise InputError(f"case: cannot read {path}: {exc.strerror}") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        raise InputError(f"case: {path} is not valid YAML: {str(exc).splitlines()[0]}") from None
+    return {} if data is None else data
+
+
+def load_case(case: dict | str | Path | None = None) -> dict:
+    """Validate a case (dict or YAML path), fill defaults and resolve derived values.
+
+    Returns a new dict in which ``vehicles.positions`` (x/L offsets behind the lead
+    unit, lead first, starting at 0) and ``tau_end`` are explicit. Raises
+    :class:`~gwpaper.errors.InputError` naming the field and its allowed range.
+    """
+    if case is None:
+        case = {}
+    if isinstance(case, (str, Path)):
+        case = read_case_file(case)
+    c = _merge(DEFAULT_CASE, case)
+
+    beam = c["beam"]
+    beam["spans"] = _integer(beam["spans"], "beam.spans", 1, allowed=(1, 2))
+    beam["modes"] = _integer(beam["modes"], "beam.modes", 1)
+    beam["damping"] = _number(beam["damping"], "beam.damping", 0.0, 1.0, True, False, "0 <= damping < 1")
+    if beam["response_method"] not in ("modal", "mode_acceleration"):
+        raise InputError(
+            f"beam.response_method: {beam['response_method']!r} is not allowed; allowed 'modal' or 'mode_acceleration'"
+        )
+
+    veh = c["vehicles"]
+    veh["count"] = count = _integer(veh["count"], "vehicles.count", 1)
+    for name in UNIT_PARAMETERS:
+        lo, hi, lo_inc, hi_inc, text = _RANGES[name]
+        value = veh[name]
+        field = f"vehicles.{name}"
+        if isinstance(value, (list, tuple)):
+            if len(value) != count:
+                raise InputError(f"{field}: list of length {len(value)}; it must have one value per unit (count = {count})")
+            veh[name] = [_number(v, f"{field}[{i}]", lo, hi, lo_inc, hi_inc, text) for i, v in enumerate(value)]
+        else:
+            veh[name] = _number(value, field, lo, hi, lo_inc, hi_inc, text)
+
+    if veh["positions"] is None:
+        length = _number(veh["length"], "vehicles.length", 0.0, math.inf, True, False, ">= 0")
+        if count > 1 and length == 0.0:
+            raise InputError("vehicles.length: 0 with more than one unit; allowed > 0 when count > 1")
+        veh["length"] = length
+        veh["positions"] = [length * j / (count - 1) for j in range(count)] if count > 1 else [0.0]
+    else:
+        pos = veh["positions"]
+        if not isinstance(pos, (list, tuple)) or len(pos) != count:
+            raise InputError(f"vehicles.positions: expected a list of {count} numbers (one per unit), got {pos!r}")
+        pos = [_number(p, f"vehicles.positions[{i}]", 0.0, math.inf, True, False, ">= 0") for i, p in enumerate(pos)]
+        if pos[0] != 0.0 or any(b <= a for a, b in zip(pos, pos[1:])):
+            raise InputError("vehicles.positions: must start at 0 (the lead unit) and strictly increase")
+        veh["positions"] = pos
+        veh["length"] = pos[-1]
+
+    c["f_v"] = _number(c["f_v"], "f_v", 0.0, math.inf, False, False, "> 0")
+    c["f_g"] = _number(c["f_g"], "f_g", 0.0, math.inf, False, False, "> 0")
+    r = c["roughness"]
+    r["q0_L3"] = _number(r["q0_L3"], "roughness.q0_L3", 0.0, math.inf, True, False, ">= 0 (0 is a smooth surface)")
+    r["dc_L"] = _number(r["dc_L"], "roughness.dc_L", 0.0, math.inf, False, False, "> 0")
+    if c["approach"] not in ("smooth", "rough"):
+        raise InputError(f"approach: {c['approach']!r} is not allowed; allowed 'smooth' or 'rough'")
+
+    beam_length = float(beam["spans"])
+    last_exit = veh["positions"][-1] + beam_length
+    if c["tau_end"] is None:
+        c["tau_end"] = last_exit + 0.5
+    else:
+        c["tau_end"] = _number(c["tau_end"], "tau_end", 0.0, math.inf, False, False, "> 0")
+    c["output_points"] = _integer(c["output_points"], "output_points", 2)
+
+    s = c["solver"]
+    if s["integrator"] not in ("magnus", "ode"):
+        raise InputError(f"solver.integrator: {s['integrator']!r} is not allowed; allowed 'magnus' or 'ode'")
+    s["max_step"] = _number(s["max_step"], "solver.max_step", 0.0, 1.0, False, True, "0 < max_step <= 1")
+    s["rtol"] = _number(s["rtol"], "solver.rtol", 0.0, 1e-2, False, True, "0 < rtol <= 1e-2")
+    return c
+
+
+def unit_values(case: dict, name: str) -> list[float]:
+    """Per-unit values of a vehicle parameter (a scalar applies to all units)."""
+    value = case["vehicles"][name]
+    count = case["vehicles"]["count"]
+    return list(value) if isinstance(value, list) else [value] * count
+
+
+def case_sha256(case: dict) -> str:
+    """Hash of the resolved case (canonical JSON): equal cases give equal hashes."""
+    text = json.dumps(case, sort_keys=True, separators=(",", ":"), default=float)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def flatten(case: dict, prefix: str = "") -> dict[str, Any]:
+    """Flatten nested keys with underscores (``vehicles.f_k1`` -> ``vehicles_f_k1``)."""
+    out: dict[str, Any] = {}
+    for key, value in case.items():
+        name = f"{prefix}{key}"
+        if isinstance(value, dict):
+            out.update(flatten(value, f"{name}_"))
+        else:
+            out[name] = value
+    return out
+
+
+def arrival_rate(f_v: float, spacing: float) -> float:
+    """Nondimensional axle arrival rate f_a = 2 pi f_v / (l/L) (paper Table 3.1)."""
+    return 2.0 * math.pi * f_v / spacing if spacing > 0 else math.inf

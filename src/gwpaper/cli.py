@@ -1,0 +1,46 @@
+"""The ``gwpaper`` console script.
+
+Each subcommand lives in the module that owns its job; this file only wires them:
+``solve`` (gwpaper.solver), ``fit`` (gwpaper.roughness.cli), ``audit``
+(gwpaper.provenance). A module takes part by exposing ``register(subparsers)``, which
+adds its parser and sets ``func`` (args -> exit status).
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from . import __version__
+from .errors import InputError
+
+SUBCOMMAND_MODULES = ("gwpaper.solver", "gwpaper.roughness.cli", "gwpaper.provenance")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="gwpaper", description=__doc__.splitlines()[0])
+    parser.add_argument("--version", action="version", version=f"gwpaper {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    for name in SUBCOMMAND_MODULES:
+        try:
+            module = importlib.import_module(name)
+        except ModuleNotFoundError as exc:  # a subcommand still being built
+            if exc.name is not None and exc.name.startswith("gwpaper"):
+                continue
+            raise
+        module.register(sub)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except InputError as exc:
+        print(f"gwpaper {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
