@@ -92,6 +92,9 @@ def _mode_value(mode: Mode, x: np.ndarray, d: int) -> np.ndarray:
     return mode.scale * sign * g
 
 
+_GAUSS_200 = (0.5 * (np.polynomial.legendre.leggauss(200)[0] + 1.0), np.polynomial.legendre.leggauss(200)[1])
+
+
 def make_beam(spans: int = 2, modes: int = 6, damping: float = 0.01) -> Beam:
     """Build the modal beam (paper Ch. 3; model.md "Beam (modal)")."""
     if spans == 1:
@@ -99,10 +102,9 @@ def make_beam(spans: int = 2, modes: int = 6, damping: float = 0.01) -> Beam:
     elif spans == 2:
         cand = [Mode("sine", k * np.pi, 1.0, float(k * k)) for k in range(1, modes + 1)]
         for b in symmetric_roots(modes):
-            # closed-form integral of g^2 over one span, doubled for both spans
+            # integral of g^2 over one span (200-point Gauss), doubled for both spans
             r = np.sin(b) / np.sinh(b)
-            xq, wq = np.polynomial.legendre.leggauss(200)
-            xq = 0.5 * (xq + 1.0)
+            xq, wq = _GAUSS_200
             g = np.sin(b * xq) - r * np.sinh(b * xq)
             norm = 2.0 * 0.5 * np.sum(wq * g * g)
             cand.append(Mode("symmetric", b, 1.0 / np.sqrt(norm), float((b / np.pi) ** 2)))

@@ -155,6 +155,7 @@ def load_case(case: dict | str | Path | None = None) -> dict:
             raise InputError("vehicles.length: 0 with more than one unit; allowed > 0 when count > 1")
         veh["length"] = length
         veh["positions"] = [length * j / (count - 1) for j in range(count)] if count > 1 else [0.0]
+        veh["length"] = veh["positions"][-1]
     else:
         pos = veh["positions"]
         if not isinstance(pos, (list, tuple)) or len(pos) != count:

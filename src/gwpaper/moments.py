@@ -98,38 +98,71 @@ def _fine_grid(tau_out: np.ndarray, events: np.ndarray, max_step: float) -> tupl
     return grid, out_index
 
 
-def _step_matrices(model: Model, t0: np.ndarray, t1: np.ndarray, A0, C, G):
-    """Phi, gamma, Qd for a batch of substeps [t0, t1] (see module docstring)."""
-    h = (t1 - t0)[:, None, None]
+def _propagators(model: Model, t0: np.ndarray, t1: np.ndarray, A0: np.ndarray, C: np.ndarray):
+    """Phi and gamma of m' = A m + C over [t0, t1], for a batch of steps.
+
+    Fourth-order Magnus generator of the augmented system [[A, C], [0, 0]] from the
+    two Gauss points: Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2 [A2, A1], whose forcing
+    column is h C + sqrt(3)/12 h^2 (A2 - A1) C.
+    """
+    n = model.size
+    h = t1 - t0
     mid = 0.5 * (t0 + t1)
-    off = (t1 - t0) * SQRT3 / 6.0
+    off = h * SQRT3 / 6.0
     A1 = model.state_matrix(mid - off, A0)
     A2 = model.state_matrix(mid + off, A0)
-    Abar = 0.5 * (A1 + A2) + (SQRT3 / 12.0) * h * (A2 @ A1 - A1 @ A2)
-    n = model.size
-    k = len(t0)
-    # Van Loan block with the forcing column appended to A: size 2(n+1)
-    M = np.zeros((k, 2 * n + 2, 2 * n + 2))
-    Aaug = np.zeros((k, n + 1, n + 1))
-    Aaug[:, :n, :n] = Abar
-    Aaug[:, :n, n] = C
-    M[:, : n + 1, : n + 1] = -Aaug
-    M[:, :n, n + 1 : 2 * n + 1] = G
-    M[:, n + 1 :, n + 1 :] = np.swapaxes(Aaug, 1, 2)
-    E = expm(M * h)
-    F22T = np.swapaxes(E[:, n + 1 :, n + 1 :], 1, 2)  # exp(Aaug h)
-    Phi = F22T[:, :n, :n]
-    gamma = F22T[:, :n, n]
-    Qd = Phi @ E[:, :n, n + 1 : 2 * n + 1]
+    w = (SQRT3 / 12.0) * h * h
+    aug = np.zeros((len(t0), n + 1, n + 1))
+    aug[:, :n, :n] = 0.5 * h[:, None, None] * (A1 + A2) + w[:, None, None] * (A2 @ A1 - A1 @ A2)
+    aug[:, :n, n] = h[:, None] * C + w[:, None] * ((A2 - A1) @ C)
+    E = expm(aug)
+    return E[:, :n, :n], E[:, :n, n]
+
+
+def _step_matrices(model: Model, t0: np.ndarray, t1: np.ndarray, A0, C, L):
+    """Phi, gamma, Qd of one step [t0, t1] for a batch of steps.
+
+    The step is taken as two Magnus half-steps (t0 -> mid -> t1); the noise integral
+    Qd = int Phi(t1, s) G Phi(t1, s)^T ds is Simpson's rule on the nodes t0, mid, t1,
+    whose propagators the half-steps provide: Qd = h/6 (Phi G Phi^T + 4 Phi_b G Phi_b^T + G).
+    G = L L^T has rank N (noise drives only the filters), so each term is a product of
+    thin (size x N) factors.
+    """
+    mid = 0.5 * (t0 + t1)
+    Phi_a, gamma_a = _propagators(model, t0, mid, A0, C)
+    Phi_b, gamma_b = _propagators(model, mid, t1, A0, C)
+    Phi = Phi_b @ Phi_a
+    gamma = np.einsum("kij,kj->ki", Phi_b, gamma_a) + gamma_b
+    if L is None:
+        return Phi, gamma, None
+    Lf = Phi @ L
+    Lb = Phi_b @ L
+    h = (t1 - t0)[:, None, None]
+    Qd = (h / 6.0) * (Lf @ np.swapaxes(Lf, 1, 2) + 4.0 * (Lb @ np.swapaxes(Lb, 1, 2))
+                      + L @ L.T)
     return Phi, gamma, Qd
 
 
+def noise_factor(model: Model) -> np.ndarray | None:
+    """L with B Q B^T = L L^T (size x N), or None on a smooth surface."""
+    G = model.noise_matrix()
+    if not np.any(G):
+        return None
+    h = model.block("h")
+    L = np.zeros((model.size, model.N))
+    # rho is a correlation matrix (positive definite for distinct positions); eigh is
+    # robust where units coincide and rho is only semidefinite
+    w, V = np.linalg.eigh(G[h, h])
+    L[h] = V * np.sqrt(np.clip(w, 0.0, None))
+    return L
+
+
 def integrate_magnus(model: Model, tau_out: np.ndarray, m0: np.ndarray, P0: np.ndarray,
-                     max_step: float = 0.004, batch: int = 256) -> Moments:
+                     max_step: float = 0.004, batch: int = 512) -> Moments:
     grid, out_index = _fine_grid(tau_out, event_times(model), max_step)
     A0 = model.constant_matrix()
     C = model.forcing()
-    G = model.noise_matrix()
+    L = noise_factor(model)
     n = model.size
     means = np.empty((len(tau_out), n))
     covs = np.empty((len(tau_out), n, n))
@@ -140,10 +173,12 @@ def integrate_magnus(model: Model, tau_out: np.ndarray, m0: np.ndarray, P0: np.n
     means[0], covs[0] = m, P
     for start in range(0, len(grid) - 1, batch):
         stop = min(start + batch, len(grid) - 1)
-        Phi, gamma, Qd = _step_matrices(model, grid[start:stop], grid[start + 1 : stop + 1], A0, C, G)
+        Phi, gamma, Qd = _step_matrices(model, grid[start:stop], grid[start + 1 : stop + 1], A0, C, L)
         for j in range(stop - start):
             m = Phi[j] @ m + gamma[j]
-            P = Phi[j] @ P @ Phi[j].T + Qd[j]
+            P = Phi[j] @ P @ Phi[j].T
+            if Qd is not None:
+                P += Qd[j]
             P = 0.5 * (P + P.T)
             g = start + j + 1
             if is_out[g]:
@@ -197,25 +232,26 @@ def check_covariance(P: np.ndarray, tolerance: float = PSD_TOLERANCE) -> float:
     """Check a stack of covariances (k, n, n) is symmetric and PSD; return the worst eigenvalue.
 
     PSD is judged on the correlation matrix D^-1/2 P D^-1/2 (states differ by many
-    orders of magnitude); zero-variance states are left out. Raises CovarianceError.
+    orders of magnitude); states with zero variance are replaced by an identity row.
+    Raises CovarianceError.
     """
-    asym = np.max(np.abs(P - np.swapaxes(P, 1, 2))) / max(np.max(np.abs(P)), 1e-300)
+    scale = max(float(np.max(np.abs(P))), 1e-300)
+    asym = np.max(np.abs(P - np.swapaxes(P, 1, 2))) / scale
     if asym > 1e-12:
         raise CovarianceError(f"covariance is not symmetric (relative asymmetry {asym:.2e})")
-    diag = np.diagonal(P, axis1=1, axis2=2)
-    worst = 0.0
-    for Pk, dk in zip(P, diag):
-        keep = dk > 1e-14 * max(np.max(dk), 1e-300)
-        if not np.any(keep):
-            continue
-        if np.any(dk < -1e-14 * max(np.max(np.abs(dk)), 1e-300)):
-            raise CovarianceError("covariance has a negative variance")
-        s = 1.0 / np.sqrt(dk[keep])
-        R = Pk[np.ix_(keep, keep)] * s[:, None] * s[None, :]
-        worst = min(worst, float(np.linalg.eigvalsh(R)[0]))
+    d = np.diagonal(P, axis1=1, axis2=2)
+    dmax = np.max(np.abs(d), axis=1, keepdims=True)
+    if np.any(d < -1e-12 * np.maximum(dmax, 1e-300)):
+        raise CovarianceError("covariance has a negative variance")
+    keep = d > 1e-14 * np.maximum(dmax, 1e-300)
+    s = np.where(keep, 1.0 / np.sqrt(np.where(keep, d, 1.0)), 0.0)
+    R = P * s[:, :, None] * s[:, None, :]
+    eye = np.eye(P.shape[1], dtype=bool)
+    R[:, eye] = np.where(keep, R[:, eye], 1.0)
+    worst = float(np.min(np.linalg.eigvalsh(R)[:, 0])) if len(R) else 0.0
     if worst < -tolerance:
         raise CovarianceError(f"covariance is not positive semidefinite (min correlation eigenvalue {worst:.2e})")
-    return worst
+    return min(worst, 0.0)
 
 
 def solve_moments(model: Model, tau_out: np.ndarray, approach: str = "smooth", integrator: str = "magnus",

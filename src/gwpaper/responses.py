@@ -39,24 +39,32 @@ def linear_moments(c: np.ndarray, d: np.ndarray, moments: Moments) -> ResponseMo
     return ResponseMoments(mean=mean, variance=np.maximum(var, 0.0))
 
 
+def _static_row(model: Model, name: str) -> np.ndarray:
+    c = model.beam_response_rows(np.zeros(1))[name][0][0]
+    return c[model.block("y")]
+
+
 def static_history(model: Model, name: str, tau) -> np.ndarray:
     """Static value (same modal truncation) of beam response ``name`` at tau."""
-    rows = model.beam_response_rows(np.zeros(1))
-    c = rows[name][0][0][model.block("y")]
-    return model.static_modal_coordinates(np.asarray(tau, dtype=float)) @ c
+    return model.static_modal_coordinates(np.asarray(tau, dtype=float)) @ _static_row(model, name)
 
 
 def static_peak(model: Model, name: str) -> float:
-    """Static value of largest magnitude over the passage (dense grid, then refined)."""
+    """Static value of largest magnitude over the passage.
+
+    A dense grid (every 1e-4 of tau over the passage) brackets the peak, then a bounded
+    scalar search refines it to 1e-12 in tau.
+    """
     end = model.units.d[-1] + model.beam.length
-    tau = np.linspace(0.0, end, STATIC_GRID_POINTS)
-    values = static_history(model, name, tau)
+    tau = np.linspace(0.0, end, int(end * 1e4) + 1)
+    c = _static_row(model, name)
+    values = model.static_modal_coordinates(tau) @ c
     i = int(np.argmax(np.abs(values)))
     lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)]
-    res = minimize_scalar(lambda t: -abs(static_history(model, name, np.array([t]))[0]),
-                          bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-    best = static_history(model, name, np.array([res.x]))[0]
-    return float(best if abs(best) >= abs(values[i]) else values[i])
+    f = lambda t: model.static_modal_coordinates(np.array([t])) @ c
+    res = minimize_scalar(lambda t: -abs(f(t)[0]), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+    best = float(f(res.x)[0])
+    return best if abs(best) >= abs(values[i]) else float(values[i])
 
 
 def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dict[str, dict[str, np.ndarray]]:
