@@ -1,0 +1,26 @@
+"""Roughness models and spectra (the paper's Chapter 2).
+
+Modules, one job each:
+
+- :mod:`.filters`  -- shaping filters, |H|^2, PSD, variances, autocovariance (eqs 2.1-2.17);
+- :mod:`.domains`  -- spatial / temporal / nondimensional scalings (eqs 2.13-2.34);
+- :mod:`.spectra`  -- FRA classes 1-6, ISO 8608 classes A-H, sidedness and rad/m <-> cycles/m;
+- :mod:`.profile`  -- profile CSV reading, detrending, Welch PSD, sum-of-sinusoids synthesis;
+- :mod:`.fit`      -- the variance-tied log-PSD fit of ``S0/(1+(r dc)^2)`` (Fig. 2.11);
+- :mod:`.cli`      -- ``gwpaper fit SPECTRUM --span L [--band MIN MAX] [--json]``.
+
+Workflow entry point: :func:`fit_spectrum` -> :class:`FitResult` (``.as_dict()``).
+"""
+from .fit import FitResult, band_sensitivity, fit_first_order, fit_spectrum
+from .spectra import TargetSpectrum, fra_target, iso_target, target_from_name
+
+__all__ = [
+    "FitResult",
+    "fit_first_order",
+    "fit_spectrum",
+    "band_sensitivity",
+    "TargetSpectrum",
+    "fra_target",
+    "iso_target",
+    "target_from_name",
+]
