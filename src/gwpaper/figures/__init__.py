@@ -1,0 +1,1 @@
+"""Figures: one function per figure, each writing PNG and PDF."""

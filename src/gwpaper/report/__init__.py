@@ -1,0 +1,191 @@
+"""The report: ``report/index.html``, ``report/gwpaper.tex`` (+ PDF), ``report/provenance.json``.
+
+:func:`build_report` is the one entry point (the Snakemake rule's script calls it):
+it collects the environment record, writes one provenance record per computed table
+cell, copies the figures into ``report/figures/`` (so the folder is portable), renders
+the same chapters to HTML and LaTeX, and compiles the PDF when a TeX engine exists.
+"""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import sys
+from pathlib import Path
+from typing import Any, Iterable
+
+import yaml
+
+from ..provenance import build_provenance, environment_record, write_json
+from . import content, render
+from .latex import PdfResult, compile_pdf
+
+__all__ = ["build_report", "load_tables", "PdfResult"]
+
+PDF_MODES = ("auto", "required", "off")
+_UNSAFE = re.compile(r"[^A-Za-z0-9_+-]+")  # no dots: graphicx reads them as extensions
+
+
+def _atomic_text(path: Path, text: str) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def load_tables(paths: Iterable[str | os.PathLike]) -> dict[str, dict]:
+    """Table JSON files keyed by their ``id`` (file stem when the id is absent)."""
+    tables = {}
+    for p in paths:
+        p = Path(p)
+        data = json.loads(p.read_text(encoding="utf-8"))
+        tid = str(data.get("id") or p.stem)
+        data["id"] = tid
+        if tid in tables:
+            raise ValueError(f"two table files with id {tid!r}")
+        tables[tid] = data
+    return tables
+
+
+def _copy_figures(figures: Iterable[str | os.PathLike], dest: Path, log,
+                  names: dict[str, str] | None = None) -> tuple[list[Path], set[str]]:
+    """Copy PNG (+ sibling PDF) figures into ``dest`` under LaTeX-safe names.
+
+    Returns the copied PNGs (ordered as given, duplicates dropped) and the stems that
+    also have a PDF; ``names`` gets copied stem -> original stem. A listed figure that
+    does not exist is reported and skipped; side files (.json, .txt) are not figures.
+    """
+    if dest.exists():
+        shutil.rmtree(dest)
+    dest.mkdir(parents=True)
+    names = {} if names is None else names
+    pngs, with_pdf, seen = [], set(), set()
+    for f in figures:
+        f = Path(f)
+        if f.suffix.lower() in (".json", ".txt"):
+            continue
+        png = f.with_suffix(".png") if f.suffix.lower() == ".pdf" else f
+        if png.suffix.lower() != ".png":
+            log(f"report: ignoring figure {f} (not PNG/PDF)")
+            continue
+        if png in seen:
+            continue
+        seen.add(png)
+        if not png.exists():
+            log(f"report: figure {png} is missing; left out of the report")
+            continue
+        safe = _UNSAFE.sub("_", png.stem)
+        while safe in names and names[safe] != png.stem:
+            safe += "_"
+        names[safe] = png.stem
+        # keep the original caption side files next to the copy's source for lookup
+        shutil.copy2(png, dest / f"{safe}.png")
+        pdf = png.with_suffix(".pdf")
+        if pdf.exists():
+            shutil.copy2(pdf, dest / f"{safe}.pdf")
+            with_pdf.add(safe)
+        for side in (png.with_suffix(".caption.txt"), png.with_suffix(".txt"), png.with_suffix(".json")):
+            if side.exists():
+                shutil.copy2(side, dest / (safe + side.name[len(png.stem):]))
+        pngs.append(dest / f"{safe}.png")
+    return pngs, with_pdf
+
+
+def _verification(source: str | os.PathLike | Iterable[str | os.PathLike] | None):
+    """(name, data) pairs and PNG figures from a verification folder or file list."""
+    if source is None:
+        return [], []
+    if isinstance(source, (str, os.PathLike)):
+        folder = Path(source)
+        files = sorted(folder.glob("*")) if folder.is_dir() else []
+    else:
+        files = [Path(p) for p in source]
+    items, figs = [], []
+    for f in files:
+        if f.suffix == ".json" and f.exists():
+            try:
+                items.append((f.stem, json.loads(f.read_text(encoding="utf-8"))))
+            except ValueError as exc:
+                items.append((f.stem, {"error": f"unreadable JSON: {exc}"}))
+        elif f.suffix == ".png" and f.exists():
+            figs.append(f)
+    return items, figs
+
+
+def build_report(*, tables: Iterable[str | os.PathLike], figures: Iterable[str | os.PathLike] = (),
+                 config_path: str | os.PathLike | None = None, out_dir: str | os.PathLike = "report",
+                 verification: Any = None, root: str | os.PathLike | None = None,
+                 pdf: str = "auto", log=None) -> dict:
+    """Build the whole report folder; returns the written paths and the PDF outcome.
+
+    ``pdf``: ``auto`` (compile when a TeX engine exists; a failing compile is an error),
+    ``required`` (no engine is an error too) or ``off``. The outcome is written to
+    ``out_dir/pdf_status.txt`` either way.
+    """
+    if pdf not in PDF_MODES:
+        raise ValueError(f"pdf must be one of {PDF_MODES}, not {pdf!r}")
+    log = log or (lambda msg: print(msg, file=sys.stderr))
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    root = Path(root or os.getcwd())
+
+    table_data = load_tables(tables)
+    config_text = Path(config_path).read_text(encoding="utf-8") if config_path else ""
+    config = yaml.safe_load(config_text) or {} if config_text else {}
+    if not isinstance(config, dict):
+        config = {}
+    env = environment_record(config_path, root)
+    order = [t for ids in content.CHAPTER_TABLES.values() for t in ids]
+    ordered = [table_data[t] for t in order if t in table_data] + \
+              [table_data[t] for t in table_data if t not in order]
+    provenance = build_provenance(ordered, env)
+    labels = dict(content.studies_list(config))
+
+    # tables not placed in a chapter still get shown, after Chapter 3
+    extra = [t for t in table_data if t not in order]
+
+    names: dict[str, str] = {}
+    pngs, with_pdf = _copy_figures(figures, out / "figures", log, names)
+    v_items, v_figs = _verification(verification)
+    v_names: dict[str, str] = {}
+    v_pngs, v_pdf = _copy_figures(v_figs, out / "figures" / "verification", log, v_names) \
+        if v_figs else ([], set())
+    chapters = render.build_chapters(
+        tables=table_data, figures=pngs, config=config, env=env, provenance=provenance,
+        verification=v_items, verification_figures=[], available_pdf=with_pdf,
+        config_text=config_text.rstrip() or None, original_names=names)
+    if v_pngs:
+        ver = next(ch for ch in chapters if ch["key"] == "verification")
+        blocks = render._figure_blocks(v_pngs, "D", (config.get("report") or {}).get("captions") or {},
+                                       "figures/verification", v_pdf, v_names)
+        ver["blocks"] = [b for b in ver["blocks"] if b["kind"] != "missing"] + blocks
+    if extra:
+        numbers = {c["id"]: i for i, c in enumerate(provenance["cells"], 1)}
+        ch3 = next(i for i, ch in enumerate(chapters) if ch["key"] == "ch3")
+        chapters.insert(ch3 + 1, {"key": "tables", "number": None, "appendix": False,
+                                  "title": "Further tables",
+                                  "blocks": [render._table_block(table_data, t, numbers) for t in extra]})
+
+    write_json(provenance, out / "provenance.json")
+    html = render.render_html(chapters, provenance, env, study_labels=labels)
+    _atomic_text(out / "index.html", html)
+    tex = render.render_latex(chapters, provenance, env, study_labels=labels)
+    tex_path = out / "gwpaper.tex"
+    _atomic_text(tex_path, tex)
+
+    if pdf == "off":
+        result = PdfResult(False, "skipped the PDF: disabled (pdf: off)")
+        stale = tex_path.with_suffix(".pdf")
+        if stale.exists():
+            stale.unlink()
+    else:
+        result = compile_pdf(tex_path)
+    _atomic_text(out / "pdf_status.txt", result.message + "\n")
+    log(f"report: {result.message}")
+    if not result.built:
+        engine_missing = result.message.startswith("skipped")
+        if pdf == "required" or not engine_missing:
+            raise RuntimeError(result.message)
+    return {"html": out / "index.html", "tex": tex_path, "provenance": out / "provenance.json",
+            "pdf": result.pdf, "pdf_message": result.message, "cells": len(provenance["cells"])}

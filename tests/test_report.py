@@ -1,0 +1,270 @@
+"""The report: chapters, paper-vs-reproduced tables, escaping, portability, the rule."""
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from html.parser import HTMLParser
+from pathlib import Path
+
+import pytest
+
+from gwpaper.provenance import html_cell_values
+from gwpaper.report import build_report
+from gwpaper.report.content import config_readings, table_model
+from gwpaper.report.escape import html_escape, json_for_script, latex_escape
+from gwpaper.report.sample import HOSTILE_LABEL, make_sample
+
+REPO = Path(__file__).resolve().parents[1]
+SPECIALS = '& % $ # _ { } ~ ^ \\ < > "'
+
+
+@pytest.fixture
+def sample(tmp_path, monkeypatch):
+    s = make_sample(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    return s
+
+
+def build(s, **kw):
+    kw.setdefault("pdf", "off")
+    logs = []
+    out = build_report(tables=s["tables"], figures=kw.pop("figures", s["figures"]),
+                       config_path=s["config"], out_dir="report", log=logs.append, **kw)
+    out["logs"] = logs
+    return out
+
+
+class Collect(HTMLParser):
+    def __init__(self):
+        super().__init__()
+        self.tags = []
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+
+
+def parse(html: str) -> list:
+    c = Collect()
+    c.feed(html)
+    return c.tags
+
+
+# ---------------------------------------------------------------------- escaping
+def test_latex_escape_specials():
+    out = latex_escape(SPECIALS)
+    assert out == (r"\& \% \$ \# \_ \{ \} \textasciitilde{} \textasciicircum{} \textbackslash{} "
+                   r"\textless{} \textgreater{} \textquotedbl{}")
+    # nothing special survives unescaped
+    stripped = re.sub(r"\\[a-zA-Z]+\{\}|\\[&%$#_{}]", "", out)
+    assert not set(stripped) & set("&%$#_{}~^\\<>\"")
+    assert latex_escape("\u2113/L \u03bc \u2212 \u0e01") == (
+        r"\ensuremath{\ell}/L \ensuremath{\mu} \ensuremath{-} \textsf{[thai character ko kai]}")
+    assert latex_escape("a--b [x]") == "a-{}-{}b {[}x{]}"
+
+
+def test_html_escape_and_script_json():
+    assert str(html_escape(SPECIALS)) == "&amp; % $ # _ { } ~ ^ \\ &lt; &gt; &#34;"
+    js = str(json_for_script({"label": "</script><!-- & \u2028"}))
+    assert "</" not in js and "<!--" not in js and "&" not in js
+    assert json.loads(js) == {"label": "</script><!-- & \u2028"}
+
+
+def test_hostile_label_escaped_everywhere(sample):
+    build(sample)
+    html = Path("report/index.html").read_text()
+    tex = Path("report/gwpaper.tex").read_text()
+    assert HOSTILE_LABEL not in html and HOSTILE_LABEL not in tex
+    assert "Two &amp; eight % $ # _ { } ~ ^ \\ &lt; &gt; &#34; units" in html
+    assert (r"Two \& eight \% \$ \# \_ \{ \} \textasciitilde{} \textasciicircum{} \textbackslash{} "
+            r"\textless{} \textgreater{} \textquotedbl{} units") in tex
+    # the embedded provenance JSON keeps the label intact but cannot close its script
+    m = re.search(r'<script type="application/json" id="provenance-data">(.*?)</script>', html, re.S)
+    data = json.loads(m.group(1))
+    assert data["studies"]["resonance_f1"] == HOSTILE_LABEL
+    assert "<" not in m.group(1)
+
+
+def test_script_breakout_label(sample):
+    cfg = Path(sample["config"])
+    cfg.write_text(cfg.read_text().replace("Resonance with f_2", "</script><script>alert(1)</script>"))
+    build(sample)
+    html = Path("report/index.html").read_text()
+    assert "<script>alert(1)" not in html
+    assert html.count("</script>") == 2  # the data block and the page script
+
+
+# ------------------------------------------------------------------------ content
+def test_report_structure_and_cell_ids(sample):
+    out = build(sample)
+    html = Path("report/index.html").read_text()
+    prov = json.loads(Path("report/provenance.json").read_text())
+    tags = parse(html)
+    table_ids = [a.get("id") for t, a in tags if t == "table" and "data" in a.get("class", "")]
+    assert table_ids == ["table-2-fit", "table-3.1", "table-3.2", "table-3.3", "table-A-comfort",
+                         "table-B1"]
+    for key in ("abstract", "ch1", "ch2", "ch3", "appA", "appB", "methods", "verification"):
+        assert f'id="{key}"' in html
+    shown = html_cell_values("report/index.html")
+    assert set(shown) == {c["id"] for c in prov["cells"]}
+    assert all(shown[c["id"]] == [c["value"]] for c in prov["cells"])
+    assert out["cells"] == len(prov["cells"])
+    assert "table-3.2/M_sup/two/E" in shown
+
+
+def test_paper_reproduced_difference_side_by_side(sample):
+    build(sample)
+    html = Path("report/index.html").read_text()
+    prov = {c["id"]: c for c in json.loads(Path("report/provenance.json").read_text())["cells"]}
+    c = prov["table-3.2/M_sup/two/VAR"]
+    assert c["paper"] == "0.2100"  # as the paper prints it
+    pattern = (r'<td class="paper">0\.2100</td><td class="repro" data-cell-id="table-3\.2/M_sup/two/VAR"'
+               r'[^>]*>' + re.escape(c["value"]) + r'</td><td class="diff[^"]*">'
+               + re.escape(c["difference"]) + "</td>")
+    assert re.search(pattern, html)
+    assert re.search(r"\d+ of 20 values agree with the paper", html)
+    assert "order of magnitude above its neighbours" in html  # where known, why
+    tex = Path("report/gwpaper.tex").read_text()
+    assert r"{\color{muted}0.2100} & \hyperlink{cell." in tex
+
+
+def test_table_model_columns_with_and_without_paper():
+    cell = {"id": "t/a", "value": "1.00", "raw": 1.0, "paper": "1.0", "difference": "0.0", "source": {}}
+    plain = {"id": "t/b", "value": "2.00", "raw": 2.0, "paper": None, "difference": None, "source": {}}
+    t = table_model({"id": "t", "columns": ["Y", "with", "without", "text"],
+                     "rows": [{"label": "r", "cells": [cell, plain, "note"]}]}, {"t/a": 1, "t/b": 2})
+    assert [h["colspan"] for h in t["header"][0]] == [1, 3, 1, 1]
+    assert [h["text"] for h in t["header"][1]] == ["paper", "reproduced", "diff."]
+    assert t["ncols"] == 6
+    assert t["comparison"][0].startswith("1 of 1 values agree")
+
+
+def test_portable_offline_folder(sample):
+    build(sample)
+    html = Path("report/index.html").read_text()
+    assert not re.search(r'(src|href)="(https?:)?//', html)
+    assert "@import" not in html and "<link rel=\"stylesheet\"" not in html
+    imgs = [a["src"] for t, a in parse(html) if t == "img"]
+    assert len(imgs) == len(sample["figures"])
+    for src in imgs:
+        assert not src.startswith(("/", "..")) and (Path("report") / src).is_file()
+    # the folder moves: nothing in it refers outside it
+    moved = Path("moved")
+    shutil.copytree("report", moved)
+    for src in imgs:
+        assert (moved / src).is_file()
+
+
+def test_figures_by_chapter_and_captions(sample):
+    build(sample)
+    html = Path("report/index.html").read_text()
+    sec = {m.group(1): m.group(2) for m in re.finditer(r'<section class="chapter" id="([^"]+)">(.*?)</section>', html, re.S)}
+    assert "figures/fig2_filter_psd.png" in sec["ch2"]
+    assert "figures/fig3_daf_mean_v_mid.png" in sec["ch3"]
+    assert "figures/figA_comfort.png" in sec["appA"]
+    assert "figures/figB_normal_speed.png" in sec["appB"]
+    assert "figures/misc_extra.png" in sec["other"]
+    assert "Time history of the expected DAF of the midspan displacement (sample)." in sec["ch3"]
+
+
+def test_missing_optional_figure(sample):
+    out = build(sample, figures=sample["figures"] + ["results/figures/not_built.png"])
+    assert any("not_built.png is missing" in m for m in out["logs"])
+    assert "not_built" not in Path("report/index.html").read_text()
+
+
+def test_missing_table_is_a_note(sample):
+    tables = [t for t in sample["tables"] if "table-B1" not in str(t)]
+    build_report(tables=tables, figures=[], config_path=sample["config"], out_dir="report",
+                 pdf="off", log=lambda m: None)
+    assert "table-B1: not built" in Path("report/index.html").read_text()
+
+
+def test_verification_placeholder_and_section(sample):
+    build(sample, verification="results/verification")
+    assert "Verification was not built" in Path("report/index.html").read_text()
+    v = Path("results/verification")
+    v.mkdir(parents=True)
+    (v / "fryba.json").write_text(json.dumps({
+        "title": "Moving force <Fryba>", "summary": "closed form vs gwpaper",
+        "checks": [{"name": "alpha=0.1", "expected": 1.097, "got": 1.0969, "passed": True},
+                   {"name": "alpha=0.5", "expected": 1.705, "got": 1.80, "passed": False}]}))
+    build(sample, verification="results/verification")
+    html = Path("report/index.html").read_text()
+    assert "Verification was not built" not in html
+    assert "Moving force &lt;Fryba&gt;" in html and '<tr class="fail">' in html
+
+
+def test_methods_lists_readings_software_and_rebuild(sample):
+    build(sample)
+    html = Path("report/index.html").read_text()
+    sec = re.search(r'<section class="chapter" id="methods">(.*?)</section>', html, re.S).group(1)
+    for text in ("Where the paper is ambiguous", "Software", "numpy", "How to rebuild",
+                 "snakemake --cores 2", "gwpaper audit", "config sha256", "sample configuration"):
+        assert text in sec, text
+
+
+def test_config_readings():
+    text = (REPO / "config" / "config.yaml").read_text() if (REPO / "config" / "config.yaml").exists() else ""
+    sample = """\
+defaults:
+  vehicles:
+    eta: 0.1            # m / (mbar L). READING: Chapter 3's 0.1, not
+                        # the conference papers' 0.1 mu
+# READING: the paper does not say;
+# we take 6.
+modes: 6
+"""
+    assert config_readings(sample) == [
+        ("defaults.vehicles.eta", "Chapter 3's 0.1, not the conference papers' 0.1 mu"),
+        ("modes", "the paper does not say; we take 6.")]
+    if text:
+        assert all(where for where, _ in config_readings(text))
+
+
+def test_no_tex_engine_writes_tex_and_says_why(sample, monkeypatch):
+    monkeypatch.setenv("PATH", str(Path("empty-bin").resolve()))
+    Path("report").mkdir()
+    Path("report/gwpaper.pdf").write_text("stale")
+    out = build(sample, pdf="auto")
+    assert Path("report/gwpaper.tex").stat().st_size > 1000
+    assert not Path("report/gwpaper.pdf").exists()
+    status = Path("report/pdf_status.txt").read_text()
+    assert status.startswith("skipped the PDF: no TeX engine") and "latexmk" in status
+    assert out["pdf"] is None
+    with pytest.raises(RuntimeError, match="no TeX engine"):
+        build(sample, pdf="required")
+
+
+# ------------------------------------------------------------------ the Snakemake rule
+SNAKEFILE = """\
+from pathlib import Path
+configfile: "config/config.yaml"
+report: "{repo}/workflow/report/workflow.rst"
+FIGURE_FILES = sorted(str(p) for p in Path("results/figures").glob("*.png"))
+include: "{repo}/workflow/rules/report.smk"
+rule all:
+    input: "report/index.html", "report/audit.txt"
+"""
+
+
+def test_snakemake_rule_and_report(sample):
+    snakemake = Path(sys.executable).with_name("snakemake")
+    if not snakemake.exists():
+        pytest.skip("snakemake not installed next to this python")
+    Path("Snakefile").write_text(SNAKEFILE.format(repo=REPO))
+    env = {**os.environ, "GWPAPER_NO_PDF": "1",
+           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    run = subprocess.run([str(snakemake), "--cores", "2", "--quiet"], capture_output=True, text=True,
+                         env=env, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert Path("report/audit.txt").read_text().strip().endswith("cells verified")
+    assert "skipped the PDF" in Path("report/pdf_status.txt").read_text()
+    assert Path("logs/report.log").exists()
+    run = subprocess.run([str(snakemake), "--report", "smk-report.html"], capture_output=True,
+                         text=True, env=env, timeout=600)
+    assert run.returncode == 0, run.stdout + run.stderr
+    assert Path("smk-report.html").stat().st_size > 10_000

@@ -1,0 +1,22 @@
+"""Snakemake script of rule ``report``: tables + figures + config -> report/."""
+from pathlib import Path
+
+from gwpaper.report import build_report
+
+snakemake = globals()["snakemake"]  # injected by Snakemake
+
+with open(snakemake.log[0], "w", encoding="utf-8") as log:
+    def say(message: str) -> None:
+        print(message, file=log, flush=True)
+
+    verification = list(snakemake.input.verification) or snakemake.params.verification_dir
+    result = build_report(
+        tables=list(snakemake.input.tables),
+        figures=list(snakemake.input.figures),
+        config_path=snakemake.input.config,
+        out_dir=Path(snakemake.output.html).parent,
+        verification=verification,
+        pdf=snakemake.params.pdf,
+        log=say,
+    )
+    say(f"report: {result['cells']} table values with provenance -> {snakemake.output.provenance}")
