@@ -1,0 +1,42 @@
+# gwpaper: "Dynamics of structures due to a group of vehicles moving on random surfaces",
+# reproduced. `snakemake --cores 2` builds every dataset, figure and table, then the
+# report. The physics lives in the gwpaper package; the rules only wire files together.
+import os
+
+from snakemake.utils import min_version, validate
+
+min_version("9.0")
+
+
+configfile: "config/config.yaml"
+
+
+validate(config, "workflow/schemas/config.schema.yaml")
+
+
+include: "workflow/rules/common.smk"
+# Chapter 2  Random roughness: first-order filters fitted to standard track spectra
+include: "workflow/rules/roughness.smk"
+# Chapter 3  Two-span beam under series of 2DOF vehicles, and the conference papers:
+#            studies -> one NetCDF dataset per case
+include: "workflow/rules/cases.smk"
+# Figures    Ch. 2 roughness models; Ch. 3 Figs 3.2-3.11; road paper A5-A12; normal-speed B3-B5
+include: "workflow/rules/figures.smk"
+# Tables     2-fit, 3.1, 3.2, 3.3, A-comfort, B1 (JSON with provenance + CSV)
+include: "workflow/rules/tables.smk"
+
+
+# Report     HTML / LaTeX with every table value traced to its dataset (issue 5)
+if os.path.exists(os.path.join(workflow.basedir, "workflow", "rules", "report.smk")):
+
+    include: "workflow/rules/report.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        all_case_files(),
+        FIGURE_FILES,
+        TABLE_FILES,
+        verification_targets(),
+        report_targets(),

@@ -1,0 +1,413 @@
+"""Expand a study (config/config.yaml ``studies.<name>``) into named cases.
+
+A study is a ``base`` (overrides on top of the config's ``defaults``) and a ``grid``: a
+list of axes whose Cartesian product gives the cases. An axis is one of
+
+``{key: f_v, tag: fv, values: [0.06, 0.08]}``
+    a *value axis*: sets the dotted case key (``vehicles.length``, ``f_v``, ...) to each
+    value; the case name gets ``tag`` + the formatted value (``fv0.08``);
+``{name: vehicle, variants: {two: {...}, eight: {...}}}``
+    a *variant axis*: each named variant is a dict of case overrides; the case name
+    gets ``tag`` + the variant name (``two``);
+``{name: resonance, values: [f1, f2]}``
+    a *label axis*: no case key, only a coordinate (useful inside ``zip``); it enters
+    the name only when it has a ``tag``;
+``{zip: [axis, axis, ...]}``
+    value or label axes of equal length taken element by element (not crossed).
+
+Every case carries *coordinates* (axis name -> value) besides its case dict; figures
+and tables select and group cases by them. Case names are the axis tokens joined by
+``_`` in axis order: deterministic and filename-safe (``l0.50_fv0.08``).
+
+Roughness may be given as ``{q0_L3, dc_L}`` (the solver's keys), as ``{S0_L3, dc_L}``
+(the paper's Chapter 2 intensity, converted with q0 = 2 pi S0, paper eq. 2.15) or as
+``{fit: NAME}``: the parameters of the roughness fit ``NAME`` (config
+``roughness.fits``), resolved from that fit's JSON by :func:`resolve_roughness` when
+the case is solved, so the DAG really runs fit -> solve.
+"""
+from __future__ import annotations
+
+import copy
+import itertools
+import math
+import re
+from dataclasses import dataclass, field
+from typing import Any, Iterable, Mapping
+
+from .errors import InputError
+
+#: case keys a value axis may set (dotted paths into the case dict)
+CASE_KEYS = (
+    "beam.spans", "beam.modes", "beam.damping",
+    "vehicles.count", "vehicles.length", "vehicles.positions", "vehicles.mu",
+    "vehicles.eta", "vehicles.f_k1", "vehicles.f_k2", "vehicles.f_c",
+    "f_v", "f_g",
+    "roughness.q0_L3", "roughness.S0_L3", "roughness.dc_L", "roughness.fit",
+    "approach", "tau_end", "output_points",
+)
+
+_SAFE = re.compile(r"^[A-Za-z0-9][A-Za-z0-9._-]*$")
+
+
+@dataclass(frozen=True)
+class Case:
+    """One expanded case: its name, the solver's case dict and its coordinates."""
+
+    study: str
+    name: str
+    case: dict
+    coords: dict = field(default_factory=dict)
+
+    @property
+    def fit(self) -> str | None:
+        """Name of the roughness fit this case takes its roughness from, if any."""
+        return fit_name(self.case)
+
+
+# ------------------------------------------------------------------ dict helpers
+def deep_merge(base: Mapping[str, Any] | None, override: Mapping[str, Any] | None) -> dict:
+    """A new dict: ``base`` updated recursively by ``override`` (neither is modified)."""
+    out = copy.deepcopy(dict(base or {}))
+    for key, value in (override or {}).items():
+        if isinstance(value, Mapping) and isinstance(out.get(key), Mapping):
+            out[key] = deep_merge(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+_STRENGTH_KEYS = ("q0_L3", "S0_L3", "fit")
+
+
+def merge_case(base: Mapping[str, Any] | None, override: Mapping[str, Any] | None) -> dict:
+    """:func:`deep_merge` for case dicts, where a roughness override that names its
+    strength (``q0_L3``, ``S0_L3`` or ``fit``) replaces the base's strength, and a
+    ``fit`` replaces the whole roughness (the fit gives ``dc_L`` too)."""
+    base = copy.deepcopy(dict(base or {}))
+    rough = (override or {}).get("roughness")
+    if isinstance(rough, Mapping) and isinstance(base.get("roughness"), Mapping):
+        if "fit" in rough:
+            base["roughness"] = {}
+        elif any(k in rough for k in _STRENGTH_KEYS):
+            base["roughness"] = {k: v for k, v in base["roughness"].items()
+                                 if k not in _STRENGTH_KEYS}
+    return deep_merge(base, override)
+
+
+def set_dotted(d: dict, dotted: str, value: Any) -> None:
+    """``d["a"]["b"] = value`` for ``dotted = "a.b"`` (creating inner dicts)."""
+    parts = dotted.split(".")
+    for part in parts[:-1]:
+        inner = d.get(part)
+        if not isinstance(inner, dict):
+            inner = d[part] = {}
+        d = inner
+    d[parts[-1]] = value
+
+
+def get_dotted(d: Mapping[str, Any], dotted: str, default: Any = None) -> Any:
+    for part in dotted.split("."):
+        if not isinstance(d, Mapping) or part not in d:
+            return default
+        d = d[part]
+    return d
+
+
+# ------------------------------------------------------------------ names
+def format_token(value: Any) -> str:
+    """Print one axis value for a case name: floats with at least two decimals and as
+    many more (up to 6) as the value needs, ints as ints, strings as they are."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise InputError(f"axis value {value!r} is not finite")
+        for decimals in range(2, 7):
+            text = f"{value:.{decimals}f}"
+            if math.isclose(float(text), value, rel_tol=1e-12, abs_tol=1e-15):
+                return text
+        return f"{value:.6g}"
+    return str(value)
+
+
+def _check_name(name: str, where: str) -> str:
+    if not _SAFE.match(name):
+        raise InputError(f"{where}: case name {name!r} is not filename-safe "
+                         "(letters, digits, '.', '_', '-'; starting with a letter or digit)")
+    return name
+
+
+# ------------------------------------------------------------------ axes
+@dataclass(frozen=True)
+class _Point:
+    """One element of an axis: a name token (may be empty), coordinates, overrides."""
+
+    token: str
+    coords: dict
+    overrides: dict
+
+
+def _axis_name(axis: Mapping[str, Any]) -> str:
+    if axis.get("name"):
+        return str(axis["name"])
+    if axis.get("tag"):
+        return str(axis["tag"])
+    if axis.get("key"):
+        return str(axis["key"]).split(".")[-1]
+    raise InputError("an axis needs a name, a tag or a key")
+
+
+def _axis_points(axis: Mapping[str, Any], where: str) -> list[_Point]:
+    if "zip" in axis:
+        members = [_axis_points(a, f"{where}.zip[{i}]") for i, a in enumerate(axis["zip"])]
+        lengths = {len(m) for m in members}
+        if len(lengths) != 1:
+            raise InputError(f"{where}.zip: axes have different lengths "
+                             f"{[len(m) for m in members]}")
+        points = []
+        for parts in zip(*members):
+            token = "_".join(p.token for p in parts if p.token)
+            coords, overrides = {}, {}
+            for p in parts:
+                coords.update(p.coords)
+                overrides = merge_case(overrides, p.overrides)
+            points.append(_Point(token, coords, overrides))
+        return points
+    name = _axis_name(axis)
+    tag = str(axis.get("tag", ""))
+    if "variants" in axis:
+        variants = axis["variants"]
+        if not isinstance(variants, Mapping) or not variants:
+            raise InputError(f"{where}.variants: needs at least one named variant")
+        return [_Point(f"{tag}{vname}", {name: str(vname)}, dict(over or {}))
+                for vname, over in variants.items()]
+    values = axis.get("values")
+    if not isinstance(values, list) or not values:
+        raise InputError(f"{where}.values: needs a non-empty list")
+    key = axis.get("key")
+    if key is not None and key not in CASE_KEYS:
+        raise InputError(f"{where}.key: unknown case key {key!r}; allowed: {', '.join(CASE_KEYS)}")
+    points = []
+    for value in values:
+        overrides: dict = {}
+        if key is not None:
+            set_dotted(overrides, key, value)
+        token = f"{tag}{format_token(value)}" if (tag or key is not None) else ""
+        points.append(_Point(token, {name: value}, overrides))
+    return points
+
+
+# ------------------------------------------------------------------ studies
+def normalise_roughness(case: dict) -> dict:
+    """Convert a ``S0_L3`` roughness to the solver's ``q0_L3`` (q0 = 2 pi S0, eq. 2.15)."""
+    rough = case.get("roughness")
+    if isinstance(rough, Mapping) and "S0_L3" in rough:
+        rough = dict(rough)
+        if "q0_L3" in rough:
+            raise InputError("roughness: give either S0_L3 or q0_L3, not both")
+        rough["q0_L3"] = 2.0 * math.pi * float(rough.pop("S0_L3"))
+        case = {**case, "roughness": rough}
+    if isinstance(rough, Mapping) and "fit" in rough:
+        extra = sorted(set(rough) - {"fit"})
+        if extra:
+            raise InputError(f"roughness: 'fit' takes its parameters from the fit; "
+                             f"remove {', '.join(extra)}")
+    return case
+
+
+def expand_study(name: str, study: Mapping[str, Any],
+                 defaults: Mapping[str, Any] | None = None) -> dict[str, Case]:
+    """All cases of one study, in grid order: ``{case name: Case}``."""
+    where = f"studies.{name}"
+    base = merge_case(defaults, study.get("base"))
+    axes = study.get("grid") or []
+    point_lists = [_axis_points(axis, f"{where}.grid[{i}]") for i, axis in enumerate(axes)]
+    cases: dict[str, Case] = {}
+    for combo in itertools.product(*point_lists) if point_lists else [()]:
+        tokens = [p.token for p in combo if p.token]
+        case_name = "_".join(tokens) if tokens else "base"
+        _check_name(case_name, where)
+        coords: dict = {}
+        case = base
+        for p in combo:
+            coords.update(p.coords)
+            case = merge_case(case, p.overrides)
+        case = normalise_roughness(case)
+        if case_name in cases:
+            raise InputError(f"{where}: two grid points give the same case name "
+                             f"{case_name!r}; give the axes tags")
+        cases[case_name] = Case(name, case_name, case, coords)
+    return cases
+
+
+def expand_studies(config: Mapping[str, Any]) -> dict[str, dict[str, Case]]:
+    """``{study: {case name: Case}}`` for every study in the config."""
+    defaults = config.get("defaults") or {}
+    return {name: expand_study(name, study, defaults)
+            for name, study in (config.get("studies") or {}).items()}
+
+
+def select(cases: Mapping[str, Case] | Iterable[Case],
+           where: Mapping[str, Any] | None = None) -> list[Case]:
+    """Cases whose coordinates match ``where`` (a value or a list of allowed values)."""
+    items = cases.values() if isinstance(cases, Mapping) else cases
+    out = []
+    for c in items:
+        ok = True
+        for key, allowed in (where or {}).items():
+            allowed = allowed if isinstance(allowed, (list, tuple, set)) else [allowed]
+            value = c.coords.get(key)
+            if not any(_same(value, a) for a in allowed):
+                ok = False
+                break
+        if ok:
+            out.append(c)
+    return out
+
+
+def _same(a: Any, b: Any) -> bool:
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)) \
+            and not isinstance(a, bool) and not isinstance(b, bool):
+        return math.isclose(float(a), float(b), rel_tol=1e-9, abs_tol=1e-12)
+    return str(a) == str(b)
+
+
+# ------------------------------------------------------------------ roughness fits
+def fit_name(case: Mapping[str, Any]) -> str | None:
+    rough = case.get("roughness")
+    if isinstance(rough, Mapping) and "fit" in rough:
+        return str(rough["fit"])
+    return None
+
+
+def resolve_roughness(case: Mapping[str, Any], fit: Mapping[str, Any] | None) -> dict:
+    """The case with ``roughness: {fit: NAME}`` replaced by the fit's ``q0_L3`` and
+    ``dc_L``: those of its ``case_roughness`` entry (written by the fit rule, following
+    config ``roughness.case_parameters``) or else the keys of ``FitResult.as_dict()``.
+    Cases without a fit are returned as they are (copied)."""
+    case = copy.deepcopy(dict(case))
+    name = fit_name(case)
+    if name is None:
+        return case
+    if fit is None:
+        raise InputError(f"case takes its roughness from fit {name!r} but no fit result was given")
+    params = fit.get("case_roughness") or fit  # the parameters the fit rule chose for cases
+    try:
+        case["roughness"] = {"q0_L3": float(params["q0_L3"]), "dc_L": float(params["dc_L"])}
+    except KeyError as exc:
+        raise InputError(f"fit {name!r} result has no {exc.args[0]!r}") from None
+    return case
+
+
+def placeholder_roughness(case: Mapping[str, Any]) -> dict:
+    """The case with a fit reference replaced by valid numbers, so that it can be
+    validated before the fit has run."""
+    if fit_name(case) is None:
+        return copy.deepcopy(dict(case))
+    return resolve_roughness(case, {"q0_L3": 1e-7, "dc_L": 1.0})
+
+
+def validate_cases(studies: Mapping[str, Mapping[str, Case]],
+                   fits: Iterable[str] = ()) -> None:
+    """Validate every expanded case with :func:`gwpaper.case.load_case` (when the case
+    module is installed) and check fit references; raise :class:`InputError` naming the
+    study and case."""
+    fits = set(fits)
+    try:
+        from .case import load_case
+    except ModuleNotFoundError as exc:  # the solver's case module is not there yet
+        if exc.name is None or not exc.name.startswith("gwpaper"):
+            raise
+        load_case = None
+    for study, cases in studies.items():
+        for c in cases.values():
+            where = f"studies.{study}, case {c.name}"
+            name = c.fit
+            if name is not None and name not in fits:
+                raise InputError(f"{where}: roughness fit {name!r} is not defined in "
+                                 f"roughness.fits (defined: {', '.join(sorted(fits)) or 'none'})")
+            if load_case is not None:
+                try:
+                    load_case(placeholder_roughness(c.case))
+                except InputError as exc:
+                    raise InputError(f"{where}: {exc}") from None
+
+
+# ------------------------------------------------------------------ derived numbers
+def axle_arrival_rate(f_v: float, spacing: float) -> float:
+    """Nondimensional axle arrival rate ``f_a = 2 pi f_v / (l/L)`` (paper Table 3.1)."""
+    if spacing <= 0:
+        raise InputError(f"axle spacing l/L must be > 0, got {spacing!r}")
+    return 2.0 * math.pi * float(f_v) / float(spacing)
+
+
+def speed_m_s(f_v: float, span_m: float, f1_hz: float) -> float:
+    """Vehicle speed V = f_v L omega_1 for a span ``span_m`` with first frequency ``f1_hz``."""
+    return float(f_v) * float(span_m) * 2.0 * math.pi * float(f1_hz)
+
+
+def speed_kmh(f_v: float, span_m: float, f1_hz: float) -> float:
+    """V in km/h (the paper's Table 3.1 header: f_v = 0.06 -> 190 km/h for 20 m, 7 Hz)."""
+    return 3.6 * speed_m_s(f_v, span_m, f1_hz)
+
+
+def case_summary(c: Case) -> dict:
+    """The JSON-able description of a case a job records beside its dataset."""
+    return {"study": c.study, "case": c.name, "coords": dict(c.coords), "params": c.case}
+
+
+# ------------------------------------------------------------------ one job
+def read_fit(path: str | None) -> dict | None:
+    """A roughness fit result (the fit rule's JSON), or None."""
+    if not path:
+        return None
+    import json
+
+    with open(path, encoding="utf-8") as fh:
+        return json.load(fh)
+
+
+def solve_case(params: Mapping[str, Any], meta: Mapping[str, Any],
+               fit: Mapping[str, Any] | None = None):
+    """Resolve (fit roughness), validate and solve one expanded case.
+
+    ``params`` is the case dict of :class:`Case`, ``meta`` its ``study``, ``case`` and
+    ``coords`` (:func:`case_summary`). Returns ``(resolved case, dataset)``; the
+    dataset's attributes also record the study, the case name, its coordinates
+    (``case_coords``, JSON) and the resolved case (``case_json``), so that figures and
+    tables can work from the NetCDF file alone.
+    """
+    import json
+
+    from . import solve
+    from .case import load_case
+
+    resolved = load_case(resolve_roughness(params, fit))
+    ds = solve(resolved)
+    source = f"fit:{fit_name(params)}" if fit_name(params) else "config"
+    ds.attrs.update({
+        "study": str(meta.get("study", "")),
+        "case_name": str(meta.get("case", "")),
+        "case_coords": json.dumps(meta.get("coords", {}), sort_keys=True),
+        "case_json": json.dumps(resolved, sort_keys=True, default=float),
+        "roughness_source": source,
+    })
+    return resolved, ds
+
+
+def write_case_yaml(resolved: Mapping[str, Any], meta: Mapping[str, Any], path) -> None:
+    """The resolved case as a YAML file ``gwpaper solve`` accepts, with a header."""
+    from pathlib import Path
+
+    import yaml
+
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    header = (f"# study {meta.get('study')}, case {meta.get('case')}, "
+              f"coordinates {dict(meta.get('coords', {}))}\n"
+              "# written by the workflow; rerun with: gwpaper solve THIS.yaml -o OUT.nc\n")
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(header + yaml.safe_dump(dict(resolved), sort_keys=False), encoding="utf-8")
+    tmp.replace(path)

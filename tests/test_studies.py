@@ -1,0 +1,201 @@
+"""Studies -> named cases (gwpaper.studies) and the study definitions in config/config.yaml."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+import yaml
+
+from gwpaper import studies
+from gwpaper.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+
+
+@pytest.fixture(scope="module")
+def expanded():
+    return studies.expand_studies(CONFIG)
+
+
+# ---------------------------------------------------------------- names
+@pytest.mark.parametrize("value, text", [
+    (0.5, "0.50"), (0.08, "0.08"), (0.1, "0.10"), (0.12, "0.12"), (0.005, "0.005"),
+    (0.0625, "0.0625"), (2, "2"), ("smooth", "smooth"), (True, "true"), (1.25e-6, "1.25e-06"),
+])
+def test_format_token(value, text):
+    assert studies.format_token(value) == text
+
+
+def test_grid_is_a_product_in_axis_order():
+    study = {"label": "x", "grid": [
+        {"key": "vehicles.length", "tag": "l", "values": [0.4, 0.5]},
+        {"key": "f_v", "tag": "fv", "values": [0.06, 0.08, 0.1]},
+    ]}
+    cases = studies.expand_study("s", study, {"f_g": 0.01})
+    assert list(cases) == ["l0.40_fv0.06", "l0.40_fv0.08", "l0.40_fv0.10",
+                           "l0.50_fv0.06", "l0.50_fv0.08", "l0.50_fv0.10"]
+    c = cases["l0.50_fv0.10"]
+    assert c.case == {"f_g": 0.01, "vehicles": {"length": 0.5}, "f_v": 0.1}
+    assert c.coords == {"l": 0.5, "fv": 0.1}
+    # deterministic: the same study gives the same cases again
+    assert studies.expand_study("s", study, {"f_g": 0.01}) == cases
+
+
+def test_variants_zip_and_label_axes():
+    study = {"label": "x", "grid": [
+        {"name": "vehicle", "variants": {"two": {}, "eight": {"vehicles": {"count": 8}}}},
+        {"zip": [{"key": "f_v", "tag": "fv", "values": [0.02, 0.03]},
+                 {"name": "resonance", "values": ["f1", "f2"]}]},
+    ]}
+    cases = studies.expand_study("s", study)
+    assert list(cases) == ["two_fv0.02", "two_fv0.03", "eight_fv0.02", "eight_fv0.03"]
+    assert cases["eight_fv0.03"].case == {"vehicles": {"count": 8}, "f_v": 0.03}
+    assert cases["eight_fv0.03"].coords == {"vehicle": "eight", "fv": 0.03, "resonance": "f2"}
+
+
+def test_untagged_string_axis_names_by_value():
+    study = {"label": "x", "grid": [{"key": "approach", "name": "approach",
+                                     "values": ["smooth", "rough"]}]}
+    assert list(studies.expand_study("s", study)) == ["smooth", "rough"]
+
+
+@pytest.mark.parametrize("grid, message", [
+    ([{"zip": [{"key": "f_v", "tag": "fv", "values": [0.1, 0.2]},
+               {"name": "r", "values": ["a"]}]}], "different lengths"),
+    ([{"key": "f_v", "values": [0.1, 0.10]}], "same case name"),
+    ([{"key": "vehicles.lenght", "tag": "l", "values": [0.1]}], "unknown case key"),
+    ([{"name": "v", "variants": {"a b": {}}}], "not filename-safe"),
+])
+def test_bad_grids_are_input_errors(grid, message):
+    with pytest.raises(InputError, match=message):
+        studies.expand_study("s", {"label": "x", "grid": grid})
+
+
+def test_roughness_merge_and_intensity_conversion():
+    base = {"roughness": {"q0_L3": 6.25e-8, "dc_L": 2.5}}
+    assert studies.merge_case(base, {"roughness": {"dc_L": 1.0}})["roughness"] == \
+        {"q0_L3": 6.25e-8, "dc_L": 1.0}
+    assert studies.merge_case(base, {"roughness": {"fit": "fra4"}})["roughness"] == {"fit": "fra4"}
+    merged = studies.merge_case(base, {"roughness": {"S0_L3": 3e-9, "dc_L": 1.67}})
+    case = studies.normalise_roughness(merged)
+    assert case["roughness"]["q0_L3"] == pytest.approx(2 * math.pi * 3e-9)  # eq. 2.15
+    assert "S0_L3" not in case["roughness"]
+
+
+def test_fit_reference_resolves_from_the_fit_result():
+    case = {"f_v": 0.08, "roughness": {"fit": "fra4"}}
+    assert studies.fit_name(case) == "fra4"
+    fit = {"q0_L3": 5.8e-5, "dc_L": 18.4,
+           "case_roughness": {"q0_L3": 9.2e-6, "dc_L": 2.94, "reading": "ode"}}
+    assert studies.resolve_roughness(case, fit)["roughness"] == {"q0_L3": 9.2e-6, "dc_L": 2.94}
+    plain = {"q0_L3": 5.8e-5, "dc_L": 18.4}
+    assert studies.resolve_roughness(case, plain)["roughness"] == {"q0_L3": 5.8e-5, "dc_L": 18.4}
+    with pytest.raises(InputError, match="fra4"):
+        studies.resolve_roughness(case, None)
+    assert studies.resolve_roughness({"f_v": 0.1}, None) == {"f_v": 0.1}
+
+
+def test_validate_cases_names_study_case_and_field():
+    bad = studies.expand_studies({"studies": {"s": {"label": "x", "grid": [
+        {"key": "f_v", "tag": "fv", "values": [0.08, -0.1]}]}}})
+    with pytest.raises(InputError, match=r"studies\.s, case fv-0\.10: f_v"):
+        studies.validate_cases(bad)
+    missing_fit = studies.expand_studies({"studies": {"s": {"label": "x", "base": {
+        "roughness": {"fit": "nope"}}}}})
+    with pytest.raises(InputError, match="'nope' is not defined"):
+        studies.validate_cases(missing_fit, fits=["fra4"])
+
+
+# ---------------------------------------------------------------- the paper's studies
+def test_config_studies_and_case_counts(expanded):
+    counts = {s: len(c) for s, c in expanded.items()}
+    assert counts == {"high_speed_two_span": 16, "axle_count": 8, "normal_speed_two_span": 8,
+                      "single_span_road": 24, "surface_change": 8, "roughness_levels": 14}
+    studies.validate_cases(expanded, CONFIG["roughness"]["fits"])
+    for cases in expanded.values():
+        for name in cases:
+            assert studies._SAFE.match(name)
+
+
+def test_high_speed_grid_is_table_3_1(expanded):
+    cases = expanded["high_speed_two_span"]
+    assert "l0.50_fv0.08" in cases and "l0.40_fv0.12" in cases
+    c = cases["l0.50_fv0.08"].case
+    assert c["vehicles"]["count"] == 2 and c["vehicles"]["length"] == 0.5
+    assert c["roughness"] == {"q0_L3": 0.0625e-6, "dc_L": 2.5}
+    assert c["vehicles"]["mu"] == 0.2 and c["vehicles"]["eta"] == 0.1  # Chapter 3
+
+
+def test_eight_units_keep_the_two_unit_totals(expanded):
+    two = expanded["axle_count"]["two_fv0.08"].case["vehicles"]
+    eight = expanded["axle_count"]["eight_fv0.08"].case["vehicles"]
+    n2, n8 = two.get("count", 2), eight["count"]
+    assert n8 == 8 and eight["length"] == 0.5
+    for key in ("mu", "eta", "f_c"):  # mass and dashpot totals
+        assert n8 * eight[key] == pytest.approx(n2 * two[key])
+    for key in ("f_k1", "f_k2"):  # spring totals: k ~ f_k^2
+        assert n8 * eight[key] ** 2 == pytest.approx(n2 * two[key] ** 2)
+    # each unit's natural frequencies: k/M and k/m unchanged
+    assert eight["f_k1"] ** 2 / eight["mu"] == pytest.approx(two["f_k1"] ** 2 / two["mu"])
+    assert eight["f_k2"] ** 2 / eight["eta"] == pytest.approx(two["f_k2"] ** 2 / two["eta"])
+
+
+def test_normal_speed_cases_sit_near_f1_and_f2(expanded):
+    f1, f2 = 1.0, 1.5622
+    seen = {}
+    for c in expanded["normal_speed_two_span"].values():
+        f_a = studies.axle_arrival_rate(c.case["f_v"], c.case["vehicles"]["length"])
+        target = f1 if c.coords["resonance"] == "f1" else f2
+        assert abs(f_a - target) / target < 0.05, c.name
+        seen.setdefault(c.coords["fv"], set()).add(c.coords["resonance"])
+    assert seen == {0.02: {"f1", "f2"}, 0.03: {"f1", "f2"}, 0.04: {"f1", "f2"}, 0.05: {"f1", "f2"}}
+
+
+def test_single_span_road_cases(expanded):
+    cases = expanded["single_span_road"]
+    a = cases["psdA_fv0.02"].case
+    assert a["beam"]["spans"] == 1 and a["vehicles"]["count"] == 1 and a["vehicles"]["eta"] == 0.02
+    assert {c.case["roughness"]["q0_L3"] for c in cases.values()} == {1.25e-6, 0.25e-6, 0.0625e-6}
+    assert sorted({c.coords["fv"] for c in cases.values()}) == \
+        [0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1, 0.12]
+
+
+def test_roughness_levels_take_fits(expanded):
+    cases = expanded["roughness_levels"]
+    assert {c.fit for c in cases.values()} == {None, "fra4", "fra5", "fra6"}
+    assert cases["ch2C_fv0.08"].case["roughness"]["dc_L"] == 5.33
+
+
+def test_select_by_coordinates(expanded):
+    road = expanded["single_span_road"]
+    picked = studies.select(road, {"psd": "A", "fv": [0.05, 0.12]})
+    assert [c.name for c in picked] == ["psdA_fv0.05", "psdA_fv0.12"]
+
+
+def test_speeds_for_the_reference_bridge():
+    # Table 3.1 header: 0.06 (190 km/h), 0.12 (380 km/h); Sec 3.3.2: 0.08 ~ 70 m/s
+    assert studies.speed_kmh(0.06, 20, 7) == pytest.approx(190, abs=0.5)
+    assert studies.speed_kmh(0.12, 20, 7) == pytest.approx(380, abs=0.5)
+    assert studies.speed_m_s(0.08, 20, 7) == pytest.approx(70, abs=1)
+    # conference Table 1: 0.02 (60), 0.05 (160), rounded by the paper
+    assert round(studies.speed_kmh(0.02, 20, 7), -1) == 60
+    assert round(studies.speed_kmh(0.05, 20, 7), -1) == 160
+
+
+def test_arrival_rate_reproduces_table_3_1_entry():
+    assert round(studies.axle_arrival_rate(0.08, 0.5), 2) == 1.01
+
+
+def test_every_figure_finds_its_study_coordinates_and_cases(expanded):
+    from gwpaper.figures.responses import FIGURES
+
+    assert {"fig-3.2", "fig-3.11", "fig-A5", "fig-A12", "fig-B3", "fig-B5"} <= set(FIGURES)
+    for spec in FIGURES.values():
+        cases = expanded[spec.study]
+        defined = set().union(*(c.coords for c in cases.values()))
+        assert spec.coordinates() <= defined, spec.id
+        for panel in spec.panels:
+            where = {**dict(spec.where), **dict(panel.where or {})}
+            assert studies.select(cases, where), (spec.id, where)

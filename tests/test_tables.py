@@ -1,0 +1,239 @@
+"""Tables from datasets (gwpaper.tables): values, paper comparison, flags, provenance, CSV."""
+from __future__ import annotations
+
+import csv
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+import xarray as xr
+import yaml
+
+from gwpaper import provenance, tables
+from gwpaper.case import arrival_rate
+from gwpaper.dataset import write_netcdf
+
+ROOT = Path(__file__).resolve().parents[1]
+PAPER = yaml.safe_load((ROOT / "config" / "paper_values.yaml").read_text())
+CONFIG = yaml.safe_load((ROOT / "config" / "config.yaml").read_text())
+BRIDGE = {"span_m": 20.0, "f1_hz": 7.0}
+RESPONSES = ["v_mid", "M_mid", "M_sup", "S_095", "a_mid"]
+
+
+def fake_dataset(path: Path, *, study: str, case: str, coords: dict, f_v: float, length: float,
+                 mean_peak: dict | None = None, var_peak: dict | None = None, units: int = 2,
+                 body=(0.01, 0.004)) -> Path:
+    """A dataset with the solver's layout: each response's mean/variance a half sine with
+    the given peak (a_mid's mean negative, so only ``maxabs`` finds its peak)."""
+    tau = np.linspace(0.0, 3.0, 61)
+    shape = np.sin(np.pi * tau / 3.0)
+    mean_peak = mean_peak or {}
+    var_peak = var_peak or {}
+    mean = np.stack([mean_peak.get(r, 1.0) * shape for r in RESPONSES])
+    mean[4] = -mean_peak.get("a_mid", 0.1) * shape  # the acceleration's peak is negative
+    var = np.stack([var_peak.get(r, 0.01) * shape ** 2 for r in RESPONSES])
+    bm = np.tile(body[0] * shape, (units, 1))
+    bv = np.tile(body[1] * shape ** 2, (units, 1))
+    ds = xr.Dataset(
+        {"mean": (("response", "tau"), mean), "variance": (("response", "tau"), var),
+         "rms": (("response", "tau"), np.sqrt(mean ** 2 + var)),
+         "body_acc_mean": (("vehicle", "tau"), bm), "body_acc_variance": (("vehicle", "tau"), bv),
+         "body_acc_rms": (("vehicle", "tau"), np.sqrt(bm ** 2 + bv))},
+        coords={"tau": tau, "response": RESPONSES, "vehicle": np.arange(units)},
+        attrs={"f_v": f_v, "vehicles_length": length, "f_a": arrival_rate(f_v, length)
+               if length > 0 else np.nan, "study": study, "case_name": case,
+               "case_coords": json.dumps(coords), "case_json": json.dumps({"f_v": f_v})},
+    )
+    write_netcdf(ds, path)
+    return path
+
+
+def _cells(table):
+    return [c for r in table["rows"] for c in r["cells"] if provenance.is_cell(c)]
+
+
+# ------------------------------------------------------------------ Table 3.1
+@pytest.fixture(scope="module")
+def high_speed(tmp_path_factory):
+    d = tmp_path_factory.mktemp("hs")
+    paths = []
+    for l_L in (0.4, 0.5, 0.6, 0.7):
+        for f_v in (0.06, 0.08, 0.10, 0.12):
+            name = f"l{l_L:.2f}_fv{f_v:.2f}"
+            paths.append(fake_dataset(d / f"{name}.nc", study="high_speed_two_span", case=name,
+                                      coords={"l": l_L, "fv": f_v}, f_v=f_v, length=l_L))
+    return paths
+
+
+def test_table_3_1_equals_the_paper_to_two_decimals(high_speed):
+    t = tables.arrival_rate_table("table-3.1", high_speed, study="high_speed_two_span",
+                                  rule="table_3_1", tolerance=0.05, bridge=BRIDGE,
+                                  paper=PAPER["table-3.1"])
+    assert t["columns"][0] == "l/L" and len(t["columns"]) == 5
+    assert t["columns"][1] == "f_v = 0.06 (190 km/h)" and t["columns"][4] == "f_v = 0.12 (380 km/h)"
+    assert [r["label"] for r in t["rows"]] == ["0.40", "0.50", "0.60", "0.70"]
+    for row in t["rows"]:
+        printed = PAPER["table-3.1"]["f_a"][row["label"]]
+        assert [c["value"] for c in row["cells"]] == printed
+        assert all(c["difference"] == "0.00" for c in row["cells"])
+    cell = t["rows"][1]["cells"][1]
+    assert cell["id"] == "table-3.1/l0.50/fv0.08" and cell["source"]["reduction"] == "attr"
+    assert cell["resonant"] == "f1" and cell["paper_underlined"] is True
+    assert t["rows"][1]["cells"][3]["resonant"] == "f2"
+
+
+def test_table_3_1_flags_and_the_two_underlines_the_5_percent_rule_does_not_give(high_speed):
+    t = tables.arrival_rate_table("table-3.1", high_speed, study="s", rule="r", tolerance=0.05,
+                                  bridge=BRIDGE, paper=PAPER["table-3.1"])
+    flagged = {c["id"] for c in _cells(t) if c["resonant"]}
+    underlined = {c["id"] for c in _cells(t) if c["paper_underlined"]}
+    assert flagged == {"table-3.1/l0.40/fv0.10", "table-3.1/l0.50/fv0.08",
+                       "table-3.1/l0.50/fv0.12", "table-3.1/l0.60/fv0.10"}
+    assert underlined - flagged == {"table-3.1/l0.40/fv0.06", "table-3.1/l0.70/fv0.12"}
+    assert any("0.94" in n and "5.8%" in n for n in t["notes"])
+
+
+def test_cells_recompute_through_the_provenance_path(high_speed):
+    t = tables.arrival_rate_table("table-3.1", high_speed, study="s", rule="r", tolerance=0.05,
+                                  bridge=BRIDGE, paper=PAPER["table-3.1"])
+    by_stem = {Path(p).stem: p for p in high_speed}
+    for c in _cells(t):
+        assert provenance.recompute(c["source"]) == pytest.approx(c["raw"])
+        name = c["id"].split("/", 1)[1].replace("/", "_")
+        assert c["source"]["sha256"] == provenance.sha256_file(by_stem[name])
+        assert c["case"]["name"] == name and c["study"] == "s" and c["rule"] == "r"
+
+
+# ------------------------------------------------------------------ Table B1
+def test_table_b1_grid_equals_the_paper_and_its_underlines(tmp_path):
+    grid = CONFIG["arrival_rate_grids"]["table-B1"]
+    path = tmp_path / "table-B1.nc"
+    write_netcdf(tables.arrival_grid_dataset(grid["l_L"], grid["f_v"]), path)
+    t = tables.arrival_grid_table("table-B1", path, rule="table_B1", tolerance=0.05, bridge=BRIDGE,
+                                  paper=PAPER["table-B1"], solved=[(0.12, 0.02)])
+    for row in t["rows"]:
+        assert [c["value"] for c in row["cells"]] == PAPER["table-B1"]["f_a"][row["label"]]
+        assert [bool(c["resonant"]) for c in row["cells"]] == PAPER["table-B1"]["underlined"][row["label"]]
+    assert t["columns"][1] == "f_v = 0.02 (63 km/h)"
+    assert any("exactly the cells the paper underlines" in n for n in t["notes"])
+    c = t["rows"][0]["cells"][0]
+    assert c["source"]["selection"] == {"l_L": 0.08, "f_v": 0.02} and c["source"]["reduction"] == "value"
+
+
+def test_resonance_uses_the_two_span_frequencies():
+    f1, f2 = tables.beam_frequencies(2)
+    assert f1 == pytest.approx(1.0) and f2 == pytest.approx(1.5622, abs=1e-4)
+    assert tables.resonance(1.04, 0.05) == "f1"
+    assert tables.resonance(0.94, 0.05) is None
+    assert tables.resonance(1.51, 0.05) == "f2"
+    assert tables.resonance(math.inf, 0.05) is None
+
+
+# ------------------------------------------------------------------ Tables 3.2 / 3.3
+def test_axle_table_maxima_paper_values_and_differences(tmp_path):
+    two = fake_dataset(tmp_path / "two.nc", study="axle_count", case="two_fv0.08",
+                       coords={"vehicle": "two", "fv": 0.08}, f_v=0.08, length=0.5,
+                       mean_peak={"v_mid": 1.30, "a_mid": 0.31}, var_peak={"M_sup": 0.05})
+    eight = fake_dataset(tmp_path / "eight.nc", study="axle_count", case="eight_fv0.08",
+                         coords={"vehicle": "eight", "fv": 0.08}, f_v=0.08, length=0.5, units=8)
+    t = tables.axle_table("table-3.2", two, eight, study="axle_count", rule="table_axle_count",
+                          bridge=BRIDGE, paper=PAPER["table-3.2"])
+    assert [r["label"] for r in t["rows"]] == ["v(0.5L)", "M(0.5L)", "M(L)", "S(0.95L)", "v''(0.5L)/g"]
+    assert len(t["columns"]) == 5
+    v = t["rows"][0]["cells"]
+    assert v[0]["id"] == "table-3.2/v_mid/two/E"
+    assert v[0]["value"] == "1.30" and v[0]["paper"] == "1.32" and v[0]["difference"] == "-0.02"
+    assert v[1]["paper"] == "0.0200" and v[1]["value"] == "0.0100"
+    a = t["rows"][4]["cells"][0]
+    assert a["source"]["reduction"] == "maxabs" and a["value"] == "0.31"  # a negative peak
+    m_sup_var = t["rows"][2]["cells"][1]
+    assert m_sup_var["value"] == "0.0500" and m_sup_var["paper"] == "0.2100"
+    assert any("0.2100" in n for n in t["notes"])
+    ids = [c["id"] for c in _cells(t)]
+    assert len(ids) == len(set(ids)) == 20
+
+
+def test_paper_values_file_keeps_printed_strings():
+    assert PAPER["table-3.2"]["v_mid"]["two"]["VAR"] == "0.0200"
+    assert PAPER["table-3.3"]["M_sup"]["two"]["VAR"] == "0.041"
+    for table in ("table-3.2", "table-3.3"):
+        for resp in RESPONSES:
+            for unit in ("two", "eight"):
+                assert all(isinstance(v, str) for v in PAPER[table][resp][unit].values())
+
+
+# ------------------------------------------------------------------ comfort
+BANDS = CONFIG["comfort"]["bands"]
+
+
+@pytest.mark.parametrize("rms_g, reaction", [
+    (0.02, "not uncomfortable"),
+    (0.04, "a little uncomfortable"),
+    (0.055, "a little uncomfortable / fairly uncomfortable"),
+    (0.12, "uncomfortable"),
+    (0.16, "uncomfortable / very uncomfortable"),
+    (0.30, "extremely uncomfortable"),
+])
+def test_comfort_reaction_iso_2631_bands(rms_g, reaction):
+    assert tables.comfort_reaction(rms_g, BANDS, 9.81) == reaction
+
+
+def test_comfort_table(tmp_path):
+    paths = [fake_dataset(tmp_path / f"psd{p}_fv{f:.2f}.nc", study="single_span_road",
+                          case=f"psd{p}_fv{f:.2f}", coords={"psd": p, "fv": f}, f_v=f, length=0.0,
+                          units=1, body=(0.01, 0.012))
+             for p in ("A", "B") for f in (0.05, 0.12)]
+    t = tables.comfort_table("table-A-comfort", paths, study="single_span_road", rule="r",
+                             bands=BANDS, gravity=9.81, bridge=BRIDGE, paper=PAPER["table-A-comfort"],
+                             after_tau=0.75)
+    assert [r["label"] for r in t["rows"]] == ["PSD A, f_v = 0.05", "PSD A, f_v = 0.12",
+                                               "PSD B, f_v = 0.05", "PSD B, f_v = 0.12"]
+    row = t["rows"][0]["cells"]
+    assert row[0] == "158 km/h"
+    rms, rms_all = row[3], row[5]
+    assert rms_all["raw"] == pytest.approx(math.sqrt(0.01 ** 2 + 0.012), rel=1e-6)  # at tau = 1.5
+    assert rms["raw"] == pytest.approx(rms_all["raw"])  # the peak lies in tau >= 0.75
+    assert rms["source"]["selection"] == {"vehicle": 0, "tau": {"slice": [0.75, None]}}
+    assert rms["paper"] == "0.11" and row[4] == "uncomfortable"
+    assert t["rows"][2]["cells"][3]["paper"] == "0.051"
+    assert len(t["columns"]) == 1 + len(row)
+
+
+# ------------------------------------------------------------------ fit table
+def test_fit_dataset_and_table(tmp_path):
+    from gwpaper.roughness import fit_spectrum
+
+    result = fit_spectrum("fra:5", 20.0)
+    fit = result.as_dict()
+    ode = result.ode_parameters()
+    fit["case_roughness"] = {"q0_L3": ode["q0_L3"], "dc_L": ode["dc_L"], "reading": "ode"}
+    path = tmp_path / "fra5.nc"
+    write_netcdf(tables.fit_dataset(fit), path)
+    t = tables.fit_table("table-2-fit", {"fra5": path}, rule="table_2_fit",
+                         labels={"fra5": "US FRA track class 5"})
+    row = t["rows"][0]
+    assert row["label"] == "US FRA track class 5" and row["cells"][0] == "fra:5"
+    by_id = {c["id"]: c for c in _cells(t)}
+    assert by_id["table-2-fit/fra5/dc_L"]["raw"] == pytest.approx(fit["dc_L"])
+    assert by_id["table-2-fit/fra5/case_q0_L3"]["raw"] == pytest.approx(ode["q0_L3"])
+    assert len(t["columns"]) == 1 + len(row["cells"])
+
+
+# ------------------------------------------------------------------ writing
+def test_csv_carries_the_json_values(tmp_path, high_speed):
+    t = tables.arrival_rate_table("table-3.1", high_speed, study="s", rule="r", tolerance=0.05,
+                                  bridge=BRIDGE, paper=PAPER["table-3.1"])
+    tables.write_table(t, tmp_path / "t.json", tmp_path / "t.csv")
+    back = json.loads((tmp_path / "t.json").read_text())
+    assert back["id"] == "table-3.1" and back["rows"][0]["cells"][0]["value"] == "0.94"
+    with open(tmp_path / "t.csv", newline="") as fh:
+        rows = list(csv.reader(fh))
+    header, first = rows[0], rows[1]
+    assert header[0] == "l/L" and header[1] == "f_v = 0.06 (190 km/h)"
+    assert header[2:5] == ["f_v = 0.06 (190 km/h) (paper)", "f_v = 0.06 (190 km/h) (difference)",
+                           "f_v = 0.06 (190 km/h) (resonant)"]
+    assert first[:6] == ["0.40", "0.94", "0.94", "0.00", "", "true"]
+    values = [r[1::5] for r in rows[1:]]
+    assert values == [[c["value"] for c in r["cells"]] for r in back["rows"]]

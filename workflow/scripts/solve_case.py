@@ -1,0 +1,18 @@
+"""rule solve_case: one case of a study -> results/cases/{study}/{case}.nc (+ .yaml)."""
+import sys
+import time
+
+start = time.perf_counter()
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from gwpaper.dataset import write_netcdf
+from gwpaper.studies import read_fit, solve_case, write_case_yaml
+
+meta = dict(snakemake.params.meta)  # noqa: F821
+resolved, ds = solve_case(dict(snakemake.params.case), meta,  # noqa: F821
+                          read_fit(snakemake.input.get("fit")))  # noqa: F821
+write_case_yaml(resolved, meta, snakemake.output.case)  # noqa: F821
+write_netcdf(ds, snakemake.output.nc)  # noqa: F821
+print(f"solved {meta['study']}/{meta['case']}: tau_end = {resolved['tau_end']:g}, "
+      f"{resolved['output_points']} points, f_a = {ds.attrs['f_a']:.4g}, "
+      f"{time.perf_counter() - start:.1f} s")

@@ -1,0 +1,13 @@
+"""rule table_axle_count: Tables 3.2 / 3.3, two vs eight contact points."""
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from gwpaper.tables import axle_table, load_yaml, write_table
+
+sm = snakemake  # noqa: F821
+table_id = f"table-{sm.wildcards.number}"
+table = axle_table(table_id, sm.input.two, sm.input.eight, study=sm.params.study, rule=sm.rule,
+                   bridge=sm.params.bridge, paper=load_yaml(sm.input.paper).get(table_id),
+                   resonance_name=sm.params.resonance)
+write_table(table, sm.output.json, sm.output.csv)

@@ -1,0 +1,10 @@
+"""rule table_2_fit: the fitted roughness parameters (Chapter 2)."""
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from gwpaper.tables import fit_table, write_table
+
+sm = snakemake  # noqa: F821
+table = fit_table("table-2-fit", dict(sm.input.items()), rule=sm.rule, labels=sm.params.labels)
+write_table(table, sm.output.json, sm.output.csv)
