@@ -20,10 +20,20 @@ include: "workflow/rules/roughness.smk"
 # Chapter 3  Two-span beam under series of 2DOF vehicles, and the conference papers:
 #            studies -> one NetCDF dataset per case
 include: "workflow/rules/cases.smk"
+# Verification beyond the paper (issue 6): exact-lag Monte Carlo, modal convergence,
+#            moving-force closed form, filter identities (tables V1-V4, figures, summary)
+include: "workflow/rules/verification.smk"
 # Figures    Ch. 2 roughness models; Ch. 3 Figs 3.2-3.11; road paper A5-A12; normal-speed B3-B5
 include: "workflow/rules/figures.smk"
 # Tables     2-fit, 3.1, 3.2, 3.3, A-comfort, B1 (JSON with provenance + CSV)
 include: "workflow/rules/tables.smk"
+
+
+# Response surface (issue 7): peak moments over a (f_v, l/L) grid, when its rules exist
+if os.path.exists(os.path.join(workflow.basedir, "workflow", "rules", "response_surface.smk")):
+
+    include: "workflow/rules/response_surface.smk"
+
 
 
 # Report     HTML / LaTeX with every table value traced to its dataset (issue 5)
@@ -39,4 +49,5 @@ rule all:
         FIGURE_FILES,
         TABLE_FILES,
         verification_targets(),
+        response_surface_targets(),
         report_targets(),

@@ -44,6 +44,14 @@ defaults:
 # Roughness fits (Chapter 2, Sec. 2.3.5): a first-order filter fitted to a standard
 # spectrum, nondimensionalised by span_m. Cases say `roughness: {fit: NAME}` to use one.
 roughness:
+  # READING: the paper's eq. 2.9 reads r in cycles/m (its figures), but the filter ODE
+  # Delta_c h' + h = W with q0 = 2 pi S0 and Delta_c = dc (eq. 2.15) has, in cycles/m, the
+  # PSD q0 / (1 + (2 pi r Delta_c)^2): its corner is at 1/(2 pi dc), not 1/dc, so the two
+  # do not describe the same process (same variance, different spectrum). The paper's own
+  # rail and road cases (q0/L^3, dc/L below) are used as printed, q0 = 2 pi S0 and
+  # Delta_c = dc. Cases fitted to the FRA spectra use the filter whose spectrum is the
+  # fit ("ode": q0 = S0, Delta_c = dc / 2 pi); "paper" would keep eq. 2.15.
+  case_parameters: ode
   fits:
     fra4:
       spectrum: "fra:4"
@@ -77,6 +85,13 @@ comfort:
     - {reaction: "very uncomfortable", lower: 1.25, upper: 2.5}
     - {reaction: "extremely uncomfortable", lower: 2.0}
 
+# Verification beyond the paper (issue 6): exact-lag Monte Carlo against the lag model,
+# modal convergence, the moving-force closed form and the filter identities (report
+# chapter "Verification"). Leave the section out to skip it.
+verification:
+  samples: 4000         # Monte Carlo samples per lag-model case
+  seed: 20261213        # case k of the lag study uses seed + k
+
 # The grid of the normal-speed conference paper's Table 1 (f_a only: no solve needed).
 arrival_rate_grids:
   table-B1:
@@ -104,10 +119,27 @@ studies:
           # spring and dashpot (f_k scales with sqrt(k): f_k x sqrt(2/8); f_c with c:
           # f_c x 2/8) and every unit's natural frequencies (k/M unchanged) are the
           # two-unit vehicle's. Positions d_j = j (0.5)/7, j = 0..7.
-          eight:
+          eight: &eight_units
             vehicles: {count: 8, length: 0.5, mu: 0.05, eta: 0.025, f_k1: 0.025,
                        f_k2: 0.10, f_c: 0.005}
       - {key: f_v, tag: fv, values: [0.06, 0.08, 0.10, 0.12]}
+
+  axle_count_converged:
+    label: "Two vs eight contact points, converged beam responses (12 modes, mode acceleration)"
+    paper: "Chapter 3, Tables 3.2 and 3.3: the 'converged' columns beside the paper's method"
+    # READING: the paper's method is plain modal summation and it does not state the
+    # number of modes; with the default 6 modes that sum is not converged for M(0.5L),
+    # M(L) and S(0.95L) (verification, Table V2-modes). These cases repeat the Table
+    # 3.2/3.3 cases of axle_count with the mode-acceleration method and 12 modes, which
+    # Table V2 shows converged; the tables print both.
+    base:
+      beam: {modes: 12, response_method: mode_acceleration}
+    grid:
+      - name: vehicle
+        variants:
+          two: {}
+          eight: *eight_units      # the same eight-unit split as axle_count
+      - {key: f_v, tag: fv, values: [0.08, 0.12]}
 
   normal_speed_two_span:
     label: "Normal speed, two units, f_a near f_1 and f_2"

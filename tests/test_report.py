@@ -268,3 +268,150 @@ def test_snakemake_rule_and_report(sample):
                          text=True, env=env, timeout=600)
     assert run.returncode == 0, run.stdout + run.stderr
     assert Path("smk-report.html").stat().st_size > 10_000
+
+
+# ------------------------------------------------------- flags, verification, surface
+def test_arrival_table_flags_underline_and_legend(sample):
+    path = next(p for p in sample["tables"] if "table-3.1" in str(p))
+    t = json.loads(Path(path).read_text())
+    first, second = t["rows"][0]["cells"]
+    first.update(resonant="f1", paper_underlined=True)
+    second.update(resonant=None, paper_underlined=True)
+    t["resonance_tolerance"] = 0.05
+    Path(path).write_text(json.dumps(t))
+    build(sample)
+    html = Path("report/index.html").read_text()
+    assert re.search(r'<td class="paper"><u title="underlined in the paper">1\.01</u></td>'
+                     r'<td class="repro resonant" data-cell-id="table-3\.1/0\.50/0\.08"', html)
+    assert re.search(r'<td class="paper"><u[^>]*>1\.51</u></td><td class="repro" '
+                     r'data-cell-id="table-3\.1/0\.50/0\.12"', html)
+    assert "f_a within 5% of f_1 = 1 or f_2 = 1.5622" in html and 'class="legend"' in html
+    tex = Path("report/gwpaper.tex").read_text()
+    assert r"\underline{1.01}" in tex and r"\rlap{$^\dagger$}" in tex
+    # the marks are outside the value: the audit still reads the printed value
+    from gwpaper.provenance import audit
+    n, bad = audit("report/provenance.json", "report/index.html")
+    assert bad == [] and n > 0
+
+
+def _verification_files(s):
+    """The files verification.smk makes, in miniature (one table, summary, figure, data)."""
+    from gwpaper.provenance import source_cell
+
+    ds = s["datasets"]["f1/two"]
+    table = {"id": "table-V1-lag", "title": "Lag-model error", "caption": "moments vs Monte Carlo",
+             "columns": ["case: response", "VAR moments"],
+             "rows": [{"label": "two units: v(0.5L)", "cells": [
+                 source_cell("V1-two-v_mid-mom", ds, "variance", {"response": "v_mid"}, "max", ".5f",
+                             case={"f_v": 0.08}, study="verification_lag_model", rule="verification_lag_table")]}],
+             "notes": ["a note"]}
+    Path("results/tables").mkdir(parents=True, exist_ok=True)
+    Path("results/tables/table-V1-lag.json").write_text(json.dumps(table))
+    Path("results/tables/table-V1-lag.csv").write_text("x\n")
+    v = Path("results/verification")
+    v.mkdir(parents=True, exist_ok=True)
+    (v / "summary.json").write_text(json.dumps({"paragraphs": ["The lag model misstates <VAR> by 9%."]}))
+    (v / "modes.nc").write_bytes(b"not read")
+    shutil.copy2(s["figures"][0], "results/figures/verification_lag.png")
+    Path("results/figures/verification_lag.json").write_text(json.dumps(
+        {"id": "fig-V1-lag", "title": "Lag model vs exact lags", "caption": "Variance histories."}))
+    return ["results/tables/table-V1-lag.json", "results/tables/table-V1-lag.csv",
+            "results/verification/summary.json", "results/verification/modes.nc",
+            "results/figures/verification_lag.png", "results/figures/verification_lag.json"]
+
+
+def test_verification_chapter_from_the_workflow_files(sample):
+    from gwpaper.provenance import audit
+
+    files = _verification_files(sample)
+    build(sample, verification=files)
+    html = Path("report/index.html").read_text()
+    sec = re.search(r'<section class="chapter" id="verification">(.*?)</section>', html, re.S).group(1)
+    assert "Verification was not built" not in sec
+    assert "The lag model misstates &lt;VAR&gt; by 9%." in sec
+    assert 'id="table-V1-lag"' in sec and 'data-cell-id="V1-two-v_mid-mom"' in sec
+    assert "figures/verification_lag.png" in sec and "<b>Figure V1.</b> Lag model vs exact lags." in sec
+    prov = json.loads(Path("report/provenance.json").read_text())
+    assert "V1-two-v_mid-mom" in {c["id"] for c in prov["cells"]}
+    n, bad = audit("report/provenance.json", "report/index.html")
+    assert bad == [] and n == len(prov["cells"])
+    tex = Path("report/gwpaper.tex").read_text()
+    assert "Lag-{}model error" in tex and "figures/verification_lag.pdf" not in tex  # PNG only
+    assert "figures/verification_lag.png" in tex
+    # the methods say what the lag-model error means once the verification is built
+    methods = re.search(r'<section class="chapter" id="methods">(.*?)</section>', html, re.S).group(1)
+    assert "The lag-model error (Table V1-lag)" in methods
+
+
+def test_response_surface_chapter_only_when_built(sample):
+    build(sample)
+    assert 'id="surface"' not in Path("report/index.html").read_text()
+    d = Path("results/response_surface")
+    d.mkdir(parents=True)
+    loc = {"value": 1.42, "f_v": 0.08, "l_L": 0.5, "f_a": 1.005, "speed_kmh": 253.0}
+    (d / "summary.json").write_text(json.dumps({
+        "cases": 1271, "f_v": [0.02, 0.14, 41], "l_L": [0.1, 1.0, 31], "vehicles_count": 2,
+        "roughness_q0_L3": 6.25e-8, "roughness_dc_L": 2.5, "resonance_tolerance": 0.05,
+        "responses": {"v_mid": {"max_mean": loc, "max_std": loc, "max_design": loc,
+                                "max_design_near_f_1": 1.42, "max_design_near_f_2": 1.2,
+                                "max_design_off_resonance": 1.1,
+                                "paper_points": {"count": 16, "max_design": 1.3, "f_v": 0.08,
+                                                 "l_L": 0.5, "surface_over_points": 1.09}}}}))
+    shutil.copy2(sample["figures"][1], "results/figures/response_surface_v_mid.png")
+    build(sample, response_surface=["results/response_surface/summary.json",
+                                    "results/figures/response_surface_v_mid.png"])
+    html = Path("report/index.html").read_text()
+    sec = re.search(r'<section class="chapter" id="surface">(.*?)</section>', html, re.S).group(1)
+    assert "1271 cases: f_v = 0.02 to 0.14 (41 values) by l/L = 0.1 to 1 (31 values)" in sec
+    assert "v(0.5L): max E = 1.42 at f_v = 0.080, l/L = 0.50, f_a = 1.00, 253 km/h" in sec
+    assert "the whole surface 1.09 times that" in sec
+    assert "figures/response_surface_v_mid.png" in sec
+    tex = Path("report/gwpaper.tex").read_text()
+    assert "Appendix E.\\quad Response surface" in tex
+    assert "Appendix F.\\quad Provenance of every table value" in tex
+
+
+def test_methods_state_the_decisions(sample, monkeypatch):
+    cfg = Path(sample["config"])
+    cfg.write_text(cfg.read_text() + (
+        "defaults: {beam: {modes: 6}, vehicles: {eta: 0.1}}\n"
+        "roughness: {case_parameters: ode}\n"))
+    build(sample)
+    html = Path("report/index.html").read_text()
+    sec = re.search(r'<section class="chapter" id="methods">(.*?)</section>', html, re.S).group(1)
+    assert "Decisions taken in this reproduction" in sec
+    for text in ("corner 1/(2 pi dc) instead of 1/dc", "q0 = S0, Delta_c = dc / (2 pi)",
+                 "ties the filter&#39;s total (stationary) variance", "eta = m/(mbar L) = 0.1",
+                 "6 beam modes", "roughness filter is already stationary",
+                 "first to the last contact point", "zero time lag only"):
+        assert text in sec, text
+    # the solver's method is quoted from gwpaper.moments, whatever it says today
+    from gwpaper import moments
+    from gwpaper.report.content import solver_method_text
+
+    quoted = solver_method_text()
+    assert len(quoted) >= 2 and "gwpaper.moments" in quoted[0]
+    first_words = " ".join(quoted[1].split(": ", 1)[1].split()[:6])
+    assert first_words.replace("``", "") in " ".join(moments.__doc__.replace("``", "").split())
+    assert html_escape(quoted[1][:60]) in sec
+
+
+def test_solver_method_text_follows_the_docstring():
+    from gwpaper.report.content import solver_method_text
+
+    doc = """Moments.
+
+``magnus`` (default)
+    *Steps.* Cut at ``events``; exponentials.
+
+    *Other.* Not quoted.
+
+    *Error.* O(h^4).
+
+``ode`` (reference)
+    scipy.
+"""
+    assert solver_method_text(doc) == [
+        "Integrator magnus (default), quoted from the gwpaper.moments module documentation:",
+        "Steps: Cut at events; exponentials.", "Error: O(h^4)."]
+    assert solver_method_text("Only a summary.\n\nMore.") == ["Only a summary."]

@@ -111,8 +111,9 @@ def test_validate_cases_names_study_case_and_field():
 # ---------------------------------------------------------------- the paper's studies
 def test_config_studies_and_case_counts(expanded):
     counts = {s: len(c) for s, c in expanded.items()}
-    assert counts == {"high_speed_two_span": 16, "axle_count": 8, "normal_speed_two_span": 8,
-                      "single_span_road": 24, "surface_change": 8, "roughness_levels": 14}
+    assert counts == {"high_speed_two_span": 16, "axle_count": 8, "axle_count_converged": 4,
+                      "normal_speed_two_span": 8, "single_span_road": 24, "surface_change": 8,
+                      "roughness_levels": 14}
     studies.validate_cases(expanded, CONFIG["roughness"]["fits"])
     for cases in expanded.values():
         for name in cases:
@@ -140,6 +141,30 @@ def test_eight_units_keep_the_two_unit_totals(expanded):
     # each unit's natural frequencies: k/M and k/m unchanged
     assert eight["f_k1"] ** 2 / eight["mu"] == pytest.approx(two["f_k1"] ** 2 / two["mu"])
     assert eight["f_k2"] ** 2 / eight["eta"] == pytest.approx(two["f_k2"] ** 2 / two["eta"])
+
+
+def test_converged_cases_repeat_the_table_cases_with_mode_acceleration(expanded):
+    conv = expanded["axle_count_converged"]
+    assert list(conv) == ["two_fv0.08", "two_fv0.12", "eight_fv0.08", "eight_fv0.12"]
+    for name, c in conv.items():
+        paper = expanded["axle_count"][name].case
+        assert c.case["beam"] == {**paper["beam"], "modes": 12, "response_method": "mode_acceleration"}
+        assert {k: v for k, v in c.case.items() if k != "beam"} == \
+            {k: v for k, v in paper.items() if k != "beam"}
+        assert c.coords == expanded["axle_count"][name].coords
+
+
+def test_response_method_is_an_axis_key():
+    study = {"label": "x", "grid": [{"key": "beam.response_method", "tag": "",
+                                     "values": ["modal", "mode_acceleration"]}]}
+    cases = studies.expand_study("s", study, {})
+    assert list(cases) == ["modal", "mode_acceleration"]
+    assert cases["mode_acceleration"].case == {"beam": {"response_method": "mode_acceleration"}}
+    studies.validate_cases({"s": cases})
+    bad = studies.expand_study("s", {"label": "x", "grid": [
+        {"key": "beam.response_method", "values": ["exact"]}]}, {})
+    with pytest.raises(InputError, match="response_method"):
+        studies.validate_cases({"s": bad})
 
 
 def test_normal_speed_cases_sit_near_f1_and_f2(expanded):

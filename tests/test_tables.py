@@ -24,15 +24,17 @@ RESPONSES = ["v_mid", "M_mid", "M_sup", "S_095", "a_mid"]
 
 def fake_dataset(path: Path, *, study: str, case: str, coords: dict, f_v: float, length: float,
                  mean_peak: dict | None = None, var_peak: dict | None = None, units: int = 2,
-                 body=(0.01, 0.004)) -> Path:
+                 body=(0.01, 0.004), attrs: dict | None = None) -> Path:
     """A dataset with the solver's layout: each response's mean/variance a half sine with
-    the given peak (a_mid's mean negative, so only ``maxabs`` finds its peak)."""
+    the given peak; a_mid's mean swings up to -peak first, then down to +0.6 peak (so
+    its maximum and its largest magnitude differ)."""
     tau = np.linspace(0.0, 3.0, 61)
     shape = np.sin(np.pi * tau / 3.0)
     mean_peak = mean_peak or {}
     var_peak = var_peak or {}
     mean = np.stack([mean_peak.get(r, 1.0) * shape for r in RESPONSES])
-    mean[4] = -mean_peak.get("a_mid", 0.1) * shape  # the acceleration's peak is negative
+    swing = np.abs(np.sin(2 * np.pi * tau / 3.0))
+    mean[4] = mean_peak.get("a_mid", 0.1) * np.where(tau < 1.5, -1.0, 0.6) * swing
     var = np.stack([var_peak.get(r, 0.01) * shape ** 2 for r in RESPONSES])
     bm = np.tile(body[0] * shape, (units, 1))
     bv = np.tile(body[1] * shape ** 2, (units, 1))
@@ -44,7 +46,8 @@ def fake_dataset(path: Path, *, study: str, case: str, coords: dict, f_v: float,
         coords={"tau": tau, "response": RESPONSES, "vehicle": np.arange(units)},
         attrs={"f_v": f_v, "vehicles_length": length, "f_a": arrival_rate(f_v, length)
                if length > 0 else np.nan, "study": study, "case_name": case,
-               "case_coords": json.dumps(coords), "case_json": json.dumps({"f_v": f_v})},
+               "case_coords": json.dumps(coords), "case_json": json.dumps({"f_v": f_v}),
+               **(attrs or {})},
     )
     write_netcdf(ds, path)
     return path
@@ -140,19 +143,75 @@ def test_axle_table_maxima_paper_values_and_differences(tmp_path):
                          coords={"vehicle": "eight", "fv": 0.08}, f_v=0.08, length=0.5, units=8)
     t = tables.axle_table("table-3.2", two, eight, study="axle_count", rule="table_axle_count",
                           bridge=BRIDGE, paper=PAPER["table-3.2"])
-    assert [r["label"] for r in t["rows"]] == ["v(0.5L)", "M(0.5L)", "M(L)", "S(0.95L)", "v''(0.5L)/g"]
-    assert len(t["columns"]) == 5
+    labels = ["v(0.5L)", "M(0.5L)", "M(L)", "S(0.95L)", "v''(0.5L)/g"]
+    assert [r["label"] for r in t["rows"]] == [f"{n}: {x}" for n in ("Two", "Eight") for x in labels] \
+        + ["Two: v''(0.5L)/g, min E (upward)", "Eight: v''(0.5L)/g, min E (upward)"]
+    assert t["columns"] == ["Contact points: response", "E[Y]", "VAR[Y]"]
     v = t["rows"][0]["cells"]
     assert v[0]["id"] == "table-3.2/v_mid/two/E"
     assert v[0]["value"] == "1.30" and v[0]["paper"] == "1.32" and v[0]["difference"] == "-0.02"
     assert v[1]["paper"] == "0.0200" and v[1]["value"] == "0.0100"
+    assert t["rows"][5]["cells"][0]["id"] == "table-3.2/v_mid/eight/E"
+    # the acceleration: the paper's "maximum" read literally (the largest downward value)
     a = t["rows"][4]["cells"][0]
-    assert a["source"]["reduction"] == "maxabs" and a["value"] == "0.31"  # a negative peak
+    assert a["source"]["reduction"] == "max" and a["value"] == "0.19" and a["paper"] == "0.30"
+    low = t["rows"][10]["cells"]
+    assert low[0]["id"] == "table-3.2/a_mid/two/E_min" and low[0]["source"]["reduction"] == "min"
+    assert low[0]["value"] == "-0.31" and low[0]["paper"] is None and low[1] == ""
+    note = next(n for n in t["notes"] if "min E (upward)" in n)
+    assert "two contact points -0.31 g against a maximum of 0.19 g" in note and "upward peak" in note
     m_sup_var = t["rows"][2]["cells"][1]
     assert m_sup_var["value"] == "0.0500" and m_sup_var["paper"] == "0.2100"
     assert any("0.2100" in n for n in t["notes"])
     ids = [c["id"] for c in _cells(t)]
-    assert len(ids) == len(set(ids)) == 20
+    assert len(ids) == len(set(ids)) == 22
+    assert sum(c["paper"] is not None for c in _cells(t)) == 20
+
+
+def test_axle_table_converged_columns(tmp_path):
+    common = dict(f_v=0.08, length=0.5)
+    two = fake_dataset(tmp_path / "two.nc", study="axle_count", case="two_fv0.08",
+                       coords={"vehicle": "two", "fv": 0.08}, mean_peak={"M_mid": 1.20},
+                       attrs={"beam_modes": 6, "beam_response_method": "modal"}, **common)
+    eight = fake_dataset(tmp_path / "eight.nc", study="axle_count", case="eight_fv0.08",
+                         coords={"vehicle": "eight", "fv": 0.08}, units=8,
+                         attrs={"beam_modes": 6, "beam_response_method": "modal"}, **common)
+    conv = {"two": fake_dataset(tmp_path / "c2.nc", study="axle_count_converged", case="two_fv0.08",
+                                coords={"vehicle": "two", "fv": 0.08}, mean_peak={"M_mid": 1.08},
+                                var_peak={"M_mid": 0.0117},
+                                attrs={"beam_modes": 12, "beam_response_method": "mode_acceleration"},
+                                **common),
+            "eight": fake_dataset(tmp_path / "c8.nc", study="axle_count_converged", case="eight_fv0.08",
+                                  coords={"vehicle": "eight", "fv": 0.08}, units=8,
+                                  attrs={"beam_modes": 12, "beam_response_method": "mode_acceleration"},
+                                  **common)}
+    t = tables.axle_table("table-3.2", two, eight, study="axle_count", rule="table_axle_count",
+                          bridge=BRIDGE, paper=PAPER["table-3.2"], converged=conv,
+                          converged_study="axle_count_converged")
+    assert t["columns"] == ["Contact points: response", "E[Y]", "E[Y] converged", "VAR[Y]",
+                            "VAR[Y] converged"]
+    m = t["rows"][1]["cells"]
+    assert t["rows"][1]["label"] == "Two: M(0.5L)"
+    assert [c["id"] for c in m] == [f"table-3.2/M_mid/two/{s}"
+                                    for s in ("E", "E_converged", "VAR", "VAR_converged")]
+    assert m[0]["value"] == "1.20" and m[0]["paper"] == "1.22"  # the existing cell, unchanged
+    assert m[1]["value"] == "1.08" and m[1]["paper"] is None and m[1]["study"] == "axle_count_converged"
+    assert m[1]["source"]["path"].endswith("c2.nc")
+    assert [c["id"] for c in t["rows"][6]["cells"]][0] == "table-3.2/M_mid/eight/E"
+    low = [r["cells"] for r in t["rows"][10:]]
+    assert [[c["id"] if isinstance(c, dict) else c for c in r] for r in low] == [
+        ["table-3.2/a_mid/two/E_min", "table-3.2/a_mid/two/E_min_converged", "", ""],
+        ["table-3.2/a_mid/eight/E_min", "table-3.2/a_mid/eight/E_min_converged", "", ""]]
+    note = next(n for n in t["notes"] if n.startswith("Converged columns"))
+    assert "the mode-acceleration method with 12 modes" in note
+    assert "plain modal summation with 6 modes" in note
+    assert "M(0.5L) E -10% / +0%, VAR +17% / +0%" in note  # 1.08/1.20 - 1, 0.0117/0.01 - 1
+    assert "below 1% for v(0.5L)" in note
+    ids = [c["id"] for c in _cells(t)]
+    assert len(ids) == len(set(ids)) == 44
+    with pytest.raises(ValueError, match="both"):
+        tables.axle_table("table-3.2", two, eight, study="axle_count", rule="r", bridge=BRIDGE,
+                          converged={"two": conv["two"]})
 
 
 def test_paper_values_file_keeps_printed_strings():

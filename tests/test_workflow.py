@@ -181,3 +181,31 @@ def test_cluster_generic_executor_with_a_local_submit_script(tmp_path):
     submitted = list((work / "results" / "logs" / "cluster").glob("*.out"))
     assert len(submitted) == 3, submitted  # two solves and the table, each a submitted job
     assert {p.name.split("-")[0] for p in submitted} == {"solve_case", "table_3_1"}
+
+
+def test_verification_only_with_its_config_section(built):
+    _, _, run = built
+    counts = job_counts(run.stdout + run.stderr)
+    assert not any(rule.startswith("verification") for rule in counts), counts  # TINY has none
+
+
+def test_repository_config_plans_verification_converged_tables_and_report(tmp_path):
+    work = copy_workflow(tmp_path / "repo")
+    run = snakemake(work, "--cores", "2", "--dry-run")
+    out = run.stdout + run.stderr
+    assert run.returncode == 0, out[-3000:]
+    counts = job_counts(out)
+    assert counts["verification_montecarlo"] == 5 and counts["verification_summary"] == 1
+    assert counts["verification_moments"] == 1  # the one-unit control; the others are axle_count's
+    assert counts["table_axle_count"] == 2 and counts["report"] == 1 and counts["audit"] == 1
+    jobs = re.split(r"\n(?=rule )", out)  # one block per planned job
+    tables = [j for j in jobs if "rule table_axle_count:" in j]
+    assert len(tables) == 2
+    for j in tables:
+        assert "results/cases/axle_count/two_fv0." in j
+        assert "results/cases/axle_count_converged/two_fv0." in j
+        assert "results/cases/axle_count_converged/eight_fv0." in j
+    report = next(j for j in jobs if "rule report:" in j)
+    for f in ("results/tables/table-V1-lag.json", "results/verification/summary.json",
+              "results/figures/verification_modes.png", "results/tables/table-3.2.json"):
+        assert f in report, f

@@ -8,6 +8,29 @@ of largest magnitude over the passage, computed with the same modes (the units'
 weights at their positions), so a static peak is +1 and a hogging support moment
 gives a positive DAF; variances scale by its square. The midspan acceleration is in g,
 vehicle body accelerations in g, and contact forces per unit weight.
+
+Two response methods (case key ``beam.response_method``):
+
+``modal`` (the paper's)
+    plain modal summation R = sum_i c_i y_i with c_i = sign phi_i^(d)(x_R); the DAF
+    denominator is the static peak with the same truncated modes.
+``mode_acceleration``
+    the exact quasi-static response to the instantaneous contact forces plus the
+    dynamic part of the modes (static correction, mode-acceleration method)::
+
+        R_MA = sum_j F_j f_v^2 pi^4 I_R(x_R, s_j)
+               + sum_i c_i (y_i - sum_j F_j phi_i(s_j) f_v^2 / f_i^2),
+        F_j  = (f_k2/f_v)^2 (u_j - w_j - h_j)          (contact force, beam units)
+
+    with I_R the exact influence line (:func:`gwpaper.beam.influence_line`, EI = L = 1;
+    sum_i phi_i(x) phi_i(a) / f_i^2 = pi^4 G(x, a)). Writing
+    D_j(tau) = pi^4 I_R(x_R, s_j) - sum_i c_i phi_i(s_j) / f_i^2 (the static flexibility
+    the truncated modes miss) this is R_MA = sum_i c_i y_i + sum_j f_k2_j^2 D_j
+    (u_j - w_j - h_j): still linear in the state, so its moments follow from the rows
+    c(tau), d(tau) exactly like the modal ones. Used for v, M and S; the acceleration
+    a_mid is unchanged. The DAF denominator is the exact static peak (influence lines),
+    so that a vehicle at rest on the beam gives the exact static DAF history for any
+    number of modes (tests/test_mode_acceleration.py).
 """
 from __future__ import annotations
 
@@ -16,10 +39,14 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import minimize_scalar
 
+from .beam import influence_line
 from .moments import Moments
 from .system import BEAM_RESPONSES, Model
 
 STATIC_GRID_POINTS = 20001
+RESPONSE_METHODS = ("modal", "mode_acceleration")
+#: beam response -> (influence-line kind, position x/L) of the exact statics
+INFLUENCE = {"v_mid": ("v", 0.5), "M_mid": ("M", 0.5), "M_sup": ("M", 1.0), "S_095": ("S", 0.95)}
 
 
 @dataclass
@@ -67,10 +94,106 @@ def static_peak(model: Model, name: str) -> float:
     return best if abs(best) >= abs(values[i]) else float(values[i])
 
 
+def _check_method(method: str) -> None:
+    if method not in RESPONSE_METHODS:
+        raise ValueError(f"unknown response method {method!r}; allowed {RESPONSE_METHODS}")
+
+
+def exact_static_history(model: Model, name: str, tau) -> np.ndarray:
+    """Exact static value of beam response ``name`` at tau (influence lines, all modes).
+
+    sum_j (mu_j + eta_j) f_g^2 pi^4 I_R(x_R, s_j(tau)): the limit of
+    :func:`static_history` for infinitely many modes, in the same units.
+    """
+    kind, x = INFLUENCE[name]
+    tau = np.asarray(tau, dtype=float)
+    s = model.units.contact_positions(tau)  # (N, *tau)
+    lines = influence_line(model.beam.spans, kind, x, s)
+    w = model.units.weight * model.f_g**2 * np.pi**4
+    return np.tensordot(w, lines, axes=(0, 0))
+
+
+def exact_static_peak(model: Model, name: str) -> float:
+    """Exact static value of largest magnitude over the passage (influence lines).
+
+    The influence lines are piecewise polynomials with kinks (and, for the shear, a
+    jump) where a unit reaches a support or the response point. A dense grid (every
+    1e-4 of tau) plus every such tau brackets the peak; a bounded scalar search
+    refines it to 1e-12 in tau. At the shear jump the value at the point itself (the
+    load just reaching x_R) is the larger one and is among the candidates.
+    """
+    kind, x = INFLUENCE[name]
+    end = model.units.d[-1] + model.beam.length
+    tau = np.linspace(0.0, end, int(end * 1e4) + 1)
+    marks = np.arange(model.beam.spans + 1, dtype=float)
+    special = (model.units.d[:, None] + np.append(marks, x)[None, :]).ravel()
+    tau = np.union1d(tau, special[(special >= 0.0) & (special <= end)])
+    values = exact_static_history(model, name, tau)
+    i = int(np.argmax(np.abs(values)))
+    best = float(values[i])
+    lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)]
+    f = lambda t: float(exact_static_history(model, name, np.array([t]))[0])
+    res = minimize_scalar(lambda t: -abs(f(t)), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+    refined = f(res.x)
+    return refined if abs(refined) > abs(best) else best
+
+
+def mode_acceleration_rows(model: Model, tau) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Rows R = c(tau).X + d(tau) of v, M, S by the mode-acceleration method (module doc).
+
+    c shape (*tau, size); d is zero (the weight enters through the contact force).
+    """
+    tau = np.asarray(tau, dtype=float)
+    modal = model.beam_response_rows(tau)
+    Phi = model.mode_matrix(tau)  # (*tau, n, N)
+    s = model.units.contact_positions(tau)  # (N, *tau)
+    f2 = model.beam.frequencies**2
+    fk2 = model.units.f_k2**2  # (f_k2/f_v)^2 f_v^2
+    b = model.block
+    rows = {}
+    for name, (kind, x) in INFLUENCE.items():
+        if name not in modal:
+            continue
+        c_mod, d_mod = modal[name]
+        ci = c_mod[..., b("y")]  # (*tau, n), constant in tau
+        exact = np.pi**4 * np.moveaxis(influence_line(model.beam.spans, kind, x, s), 0, -1)  # (*tau, N)
+        D = exact - np.einsum("...i,...ij->...j", ci / f2, Phi)
+        gain = fk2 * D  # (*tau, N): coefficient of (u_j - w_j - h_j)
+        c = np.array(c_mod, dtype=float, copy=True)
+        c[..., b("u")] += gain
+        c[..., b("h")] -= gain
+        c[..., b("y")] -= np.einsum("...ij,...j->...i", Phi, gain)
+        rows[name] = (c, np.array(d_mod, dtype=float, copy=True))
+    return rows
+
+
+def response_rows(model: Model, tau, method: str = "modal") -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """Unscaled beam-response rows (c, d) for ``method``; a_mid is the same for both."""
+    _check_method(method)
+    rows = model.beam_response_rows(tau)
+    if method == "mode_acceleration":
+        rows.update(mode_acceleration_rows(model, tau))
+    return rows
+
+
+def static_peak_for(model: Model, name: str, method: str = "modal") -> float:
+    """DAF denominator: the modal static peak, or the exact one for mode acceleration."""
+    _check_method(method)
+    return exact_static_peak(model, name) if method == "mode_acceleration" else static_peak(model, name)
+
+
+def static_history_for(model: Model, name: str, tau, method: str = "modal") -> np.ndarray:
+    """Static history (unscaled) that goes with ``method``."""
+    _check_method(method)
+    if method == "mode_acceleration":
+        return exact_static_history(model, name, tau)
+    return static_history(model, name, tau)
+
+
 def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dict[str, dict[str, np.ndarray]]:
     """Per beam response: mean, variance, static (DAF units; g for a_mid), and the peak."""
     tau = moments.tau
-    rows = model.beam_response_rows(tau)
+    rows = response_rows(model, tau, method)
     out = {}
     for name in BEAM_RESPONSES:
         if name not in rows:
@@ -82,11 +205,11 @@ def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dic
         if name == "a_mid":
             out[name] = {"mean": rm.mean, "variance": rm.variance, "static": np.full(tau.shape, np.nan), "peak": np.nan}
             continue
-        peak = static_peak(model, name)
+        peak = static_peak_for(model, name, method)
         out[name] = {
             "mean": rm.mean / peak,
             "variance": rm.variance / peak**2,
-            "static": static_history(model, name, tau) / peak,
+            "static": static_history_for(model, name, tau, method) / peak,
             "peak": peak,
         }
     return out

@@ -7,6 +7,10 @@
 #   TABLE_IDS       the table ids the config makes; TABLE_JSON / TABLE_FILES their files
 #   CONFIG_FILE     the config file in use (config/config.yaml or the --configfile)
 #   REPORT_TARGETS  set it to the report's final files; `all` builds them
+#
+# Read from the optional topic files (all through the functions at the end) -
+#   VERIFICATION_TARGETS      workflow/rules/verification.smk (issue 6)
+#   RESPONSE_SURFACE_TARGETS  workflow/rules/response_surface.smk (issue 7)
 import re
 
 from snakemake.exceptions import WorkflowError
@@ -183,13 +187,38 @@ def axle_table_cases(number):
     return (best, partner[0]) if partner else None
 
 
-def axle_table_input(which):
-    def inputs(wildcards):
-        pair = axle_table_cases(wildcards.number)
-        c = pair[0] if which == "two" else pair[1]
-        return case_file(c.study, c.name)
+#: the study whose cases give the "converged" columns of Tables 3.2 and 3.3
+CONVERGED_STUDY = "axle_count_converged"
 
-    return inputs
+
+def axle_table_converged_cases(number):
+    """The cases of study axle_count_converged with the same vehicle and f_v as the
+    (two, eight) pair of Table 3.2/3.3, or None when that study does not have both."""
+    pair = axle_table_cases(number)
+    cases = STUDIES.get(CONVERGED_STUDY, {})
+    if not pair or not cases:
+        return None
+    out = []
+    for c in pair:
+        match = gw_studies.select(cases, {"vehicle": c.coords.get("vehicle"),
+                                          "fv": c.coords.get("fv")})
+        if not match:
+            return None
+        out.append(match[0])
+    return tuple(out)
+
+
+def axle_table_inputs(wildcards):
+    """Inputs of Table 3.2/3.3: the paper-method pair (two, eight) and, when the config
+    has them, the converged pair (two_converged, eight_converged)."""
+    pair = axle_table_cases(wildcards.number)
+    files = {"two": case_file(pair[0].study, pair[0].name),
+             "eight": case_file(pair[1].study, pair[1].name)}
+    conv = axle_table_converged_cases(wildcards.number)
+    if conv:
+        files["two_converged"] = case_file(conv[0].study, conv[0].name)
+        files["eight_converged"] = case_file(conv[1].study, conv[1].name)
+    return files
 
 
 def normal_speed_solved():
@@ -245,6 +274,33 @@ def report_targets():
     return []
 
 
+# ------------------------------------------------------------------ verification (issue 6)
 def verification_targets():
-    """The verification files (workflow/rules/verification.smk, issue 6), when included."""
+    """The verification files (workflow/rules/verification.smk, issue 6), when included
+    and the config has a ``verification`` section (the report reads the same list)."""
     return list(globals().get("VERIFICATION_TARGETS") or [])
+
+
+def verification_figure_files(stem):
+    """PNG, PDF and JSON caption of a verification figure."""
+    return [f"results/figures/{stem}.{ext}" for ext in ("png", "pdf", "json")]
+
+
+def verification_table_files(table_id):
+    """JSON (provenance cells) and CSV of a verification table."""
+    return [f"results/tables/{table_id}.{ext}" for ext in ("json", "csv")]
+
+
+def verification_moment_file(name):
+    """The moment (lag-model) dataset of a lag case: the axle_count study's own dataset
+    (the one Tables 3.2/3.3 read) where it exists, else solved by the verification rules."""
+    if name in STUDIES.get("axle_count", {}):
+        return case_file("axle_count", name)
+    return f"results/verification/lag_model/moments/{name}.nc"
+
+
+# ------------------------------------------------------------------ response surface (issue 7)
+def response_surface_targets():
+    """The response-surface files (workflow/rules/response_surface.smk, issue 7), when
+    that file exists and is included."""
+    return list(globals().get("RESPONSE_SURFACE_TARGETS") or [])

@@ -3,10 +3,13 @@
 # (it may be absent); report/pdf_status.txt says whether it was built or why not.
 #
 # Inputs, looked up when the DAG is built (all optional globals of the other rule files):
-#   TABLE_JSON          the table JSON files this config makes (default: REPORT_TABLE_IDS)
-#   FIGURE_FILES        figure files the report shows (PNG, with PDF and .json side files)
-#   VERIFICATION_FILES  results/verification/*.json (and PNGs) for the verification chapter
-# Without figures or verification the report still builds and says what is missing.
+#   TABLE_JSON                the table JSON files this config makes (default: REPORT_TABLE_IDS)
+#   FIGURE_FILES              figure files the report shows (PNG, with PDF and .json side files)
+#   VERIFICATION_TARGETS      verification.smk's files (issue 6): its tables V1-V4 (JSON),
+#                             summary.json, figures; datasets and CSVs are passed over
+#   RESPONSE_SURFACE_TARGETS  response_surface.smk's files (issue 7): summary.json, figures
+# Without figures, verification or response surface the report still builds and says
+# what is missing.
 import sys as _report_sys
 
 #: the tables the report places in its chapters (common.smk's report_targets() checks them)
@@ -18,8 +21,9 @@ rule report:
         tables=lambda wildcards: list(globals().get("TABLE_JSON")
                                       or [f"results/tables/{t}.json" for t in REPORT_TABLE_IDS]),
         figures=lambda wildcards: list(globals().get("FIGURE_FILES", [])),
-        verification=lambda wildcards: list(globals().get("VERIFICATION_FILES", [])),
-        config="config/config.yaml",
+        verification=lambda wildcards: list(globals().get("VERIFICATION_TARGETS") or []),
+        response_surface=lambda wildcards: list(globals().get("RESPONSE_SURFACE_TARGETS") or []),
+        config=globals().get("CONFIG_FILE", "config/config.yaml"),
     output:
         html=report("report/index.html", caption="../report/report.rst", category="Report",
                     labels={"document": "HTML report"}),
@@ -29,7 +33,6 @@ rule report:
                           category="Report", labels={"document": "provenance records"}),
         pdf_status="report/pdf_status.txt",
     params:
-        verification_dir="results/verification",
         pdf=config.get("report", {}).get("pdf", "auto"),
     log:
         "logs/report.log",

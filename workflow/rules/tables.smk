@@ -1,5 +1,6 @@
 # Tables as JSON (the report's input: every number a provenance cell) and CSV:
-# Table 2-fit (Ch. 2), Tables 3.1-3.3 (Ch. 3), A-comfort (road-roughness paper),
+# Table 2-fit (Ch. 2), Tables 3.1-3.3 (Ch. 3; 3.2/3.3 with the converged columns of
+# study axle_count_converged when the config has it), A-comfort (road-roughness paper),
 # B1 (normal-speed paper). Paper values come from config/paper_values.yaml.
 
 
@@ -40,14 +41,14 @@ rule table_3_1:
 
 rule table_axle_count:
     input:
-        two=axle_table_input("two"),
-        eight=axle_table_input("eight"),
+        unpack(axle_table_inputs),
         paper="config/paper_values.yaml",
     output:
         json="results/tables/table-{number}.json",
         csv="results/tables/table-{number}.csv",
     params:
         study="axle_count",
+        converged_study=CONVERGED_STUDY,
         resonance=lambda wildcards: AXLE_TABLES[wildcards.number],
         bridge=config["reference_bridge"],
     wildcard_constraints:

@@ -113,11 +113,28 @@ properties:
     description: options of the report (issue 5); see config/README.md
     type: object
   verification:
-    description: options of the verification study (issue 6, workflow/rules/verification.smk)
+    description: >
+      the verification study (issue 6, workflow/rules/verification.smk): exact-lag Monte
+      Carlo, modal convergence, moving-force closed form, filter identities. Present (even
+      empty) = built by `all` and shown in the report; left out = not built.
     type: object
+    additionalProperties: false
     properties:
-      samples: {type: integer, minimum: 2}
-      seed: {type: integer, minimum: 0}
+      samples:
+        description: Monte Carlo samples per lag-model case
+        type: integer
+        minimum: 2
+        default: 4000
+      seed:
+        description: seed of the first lag-model case (case k uses seed + k)
+        type: integer
+        minimum: 0
+        default: 20261213
+  response_surface:
+    description: >
+      the response-surface sweep (issue 7, workflow/rules/response_surface.smk); its keys
+      are checked by gwpaper.surface.settings
+    type: object
   studies:
     description: study name -> study; each study expands into named cases
     type: object
@@ -229,7 +246,7 @@ $defs:
     properties:
       key:
         description: the dotted case key the axis sets
-        enum: [beam.spans, beam.modes, beam.damping, vehicles.count, vehicles.length,
+        enum: [beam.spans, beam.modes, beam.damping, beam.response_method, vehicles.count, vehicles.length,
                vehicles.positions, vehicles.mu, vehicles.eta, vehicles.f_k1, vehicles.f_k2,
                vehicles.f_c, f_v, f_g, roughness.q0_L3, roughness.S0_L3, roughness.dc_L,
                roughness.fit, approach, tau_end, output_points]
@@ -262,6 +279,8 @@ $defs:
         then: {properties: {values: {items: {$ref: "#/$defs/modes"}}}}
       - if: {required: [key], properties: {key: {const: beam.damping}}}
         then: {properties: {values: {items: {$ref: "#/$defs/damping"}}}}
+      - if: {required: [key], properties: {key: {const: beam.response_method}}}
+        then: {properties: {values: {items: {$ref: "#/$defs/response_method"}}}}
       - if: {required: [key], properties: {key: {const: vehicles.count}}}
         then: {properties: {values: {items: {$ref: "#/$defs/count"}}}}
       - if: {required: [key], properties: {key: {const: vehicles.length}}}

@@ -1,4 +1,5 @@
-"""Snakemake script of rule ``report``: tables + figures + config -> report/."""
+"""Snakemake script of rule ``report``: tables + figures + verification + response
+surface + config -> report/."""
 from pathlib import Path
 
 from gwpaper.report import build_report
@@ -9,13 +10,13 @@ with open(snakemake.log[0], "w", encoding="utf-8") as log:
     def say(message: str) -> None:
         print(message, file=log, flush=True)
 
-    verification = list(snakemake.input.verification) or snakemake.params.verification_dir
     result = build_report(
         tables=list(snakemake.input.tables),
         figures=list(snakemake.input.figures),
         config_path=snakemake.input.config,
         out_dir=Path(snakemake.output.html).parent,
-        verification=verification,
+        verification=list(snakemake.input.verification),
+        response_surface=list(snakemake.input.response_surface),
         pdf=snakemake.params.pdf,
         log=say,
     )

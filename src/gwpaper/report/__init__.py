@@ -92,32 +92,67 @@ def _copy_figures(figures: Iterable[str | os.PathLike], dest: Path, log,
     return pngs, with_pdf
 
 
-def _verification(source: str | os.PathLike | Iterable[str | os.PathLike] | None):
-    """(name, data) pairs and PNG figures from a verification folder or file list."""
+def _file_list(source: str | os.PathLike | Iterable[str | os.PathLike] | None) -> list[Path]:
+    """A folder (its files, sorted) or a list of files; None gives nothing."""
     if source is None:
-        return [], []
+        return []
     if isinstance(source, (str, os.PathLike)):
         folder = Path(source)
-        files = sorted(folder.glob("*")) if folder.is_dir() else []
-    else:
-        files = [Path(p) for p in source]
-    items, figs = [], []
+        return sorted(p for p in folder.glob("*") if p.is_file()) if folder.is_dir() else []
+    return [Path(p) for p in source]
+
+
+def _sort_inputs(source) -> dict[str, list]:
+    """Sort the files of an optional part of the build (verification, response surface).
+
+    Returns ``tables`` (JSON in the table contract: paths), ``paragraphs`` (the texts of
+    JSON files ``{"paragraphs": [...]}``), ``summaries`` (other JSON objects with a
+    ``responses`` key, e.g. the response-surface summary), ``items`` ((stem, data) of
+    any other JSON: legacy check files) and ``figures`` (PNGs). A JSON beside a PNG of
+    the same stem is that figure's caption file; datasets, CSVs and PDFs are passed over
+    (a PDF is picked up beside its PNG).
+    """
+    files = _file_list(source)
+    pngs = {f.with_suffix("") for f in files if f.suffix.lower() == ".png"}
+    out: dict[str, list] = {"tables": [], "paragraphs": [], "summaries": [], "items": [], "figures": []}
     for f in files:
-        if f.suffix == ".json" and f.exists():
-            try:
-                items.append((f.stem, json.loads(f.read_text(encoding="utf-8"))))
-            except ValueError as exc:
-                items.append((f.stem, {"error": f"unreadable JSON: {exc}"}))
-        elif f.suffix == ".png" and f.exists():
-            figs.append(f)
-    return items, figs
+        if not f.exists():
+            continue
+        if f.suffix.lower() == ".png":
+            out["figures"].append(f)
+            continue
+        if f.suffix.lower() != ".json" or f.with_suffix("") in pngs or f.with_suffix(".png").exists():
+            continue
+        try:
+            data = json.loads(f.read_text(encoding="utf-8"))
+        except ValueError as exc:
+            out["items"].append((f.stem, {"error": f"unreadable JSON: {exc}"}))
+            continue
+        if isinstance(data, dict) and isinstance(data.get("rows"), list) and "columns" in data:
+            out["tables"].append(f)
+            continue
+        known = False
+        if isinstance(data, dict) and isinstance(data.get("paragraphs"), list):
+            out["paragraphs"] += [str(t) for t in data["paragraphs"]]
+            known = True
+        if isinstance(data, dict) and isinstance(data.get("responses"), dict):
+            out["summaries"].append(data)
+            known = True
+        if not known:
+            out["items"].append((f.stem, data))
+    return out
 
 
 def build_report(*, tables: Iterable[str | os.PathLike], figures: Iterable[str | os.PathLike] = (),
                  config_path: str | os.PathLike | None = None, out_dir: str | os.PathLike = "report",
-                 verification: Any = None, root: str | os.PathLike | None = None,
-                 pdf: str = "auto", log=None) -> dict:
+                 verification: Any = None, response_surface: Any = None,
+                 root: str | os.PathLike | None = None, pdf: str = "auto", log=None) -> dict:
     """Build the whole report folder; returns the written paths and the PDF outcome.
+
+    ``verification`` / ``response_surface``: a folder or a list of the files of those
+    parts of the build (tables in the table contract, ``{"paragraphs": [...]}`` summaries,
+    the response-surface summary, figures); anything else in the lists is passed over.
+    The verification tables join the provenance like every other table.
 
     ``pdf``: ``auto`` (compile when a TeX engine exists; a failing compile is an error),
     ``required`` (no engine is an error too) or ``off``. The outcome is written to
@@ -130,7 +165,13 @@ def build_report(*, tables: Iterable[str | os.PathLike], figures: Iterable[str |
     out.mkdir(parents=True, exist_ok=True)
     root = Path(root or os.getcwd())
 
-    table_data = load_tables(tables)
+    ver = _sort_inputs(verification)
+    surf = _sort_inputs(response_surface)
+    table_paths: list[Path] = []
+    for t in [*map(Path, tables), *ver["tables"], *surf["tables"]]:
+        if all(t.resolve() != q.resolve() for q in table_paths):
+            table_paths.append(t)
+    table_data = load_tables(table_paths)
     config_text = Path(config_path).read_text(encoding="utf-8") if config_path else ""
     config = yaml.safe_load(config_text) or {} if config_text else {}
     if not isinstance(config, dict):
@@ -146,20 +187,18 @@ def build_report(*, tables: Iterable[str | os.PathLike], figures: Iterable[str |
     extra = [t for t in table_data if t not in order]
 
     names: dict[str, str] = {}
-    pngs, with_pdf = _copy_figures(figures, out / "figures", log, names)
-    v_items, v_figs = _verification(verification)
-    v_names: dict[str, str] = {}
-    v_pngs, v_pdf = _copy_figures(v_figs, out / "figures" / "verification", log, v_names) \
-        if v_figs else ([], set())
+    v_stems = {f.stem for f in ver["figures"]}
+    pngs, with_pdf = _copy_figures([*figures, *ver["figures"], *surf["figures"]], out / "figures",
+                                   log, names)
+    v_pngs = [p for p in pngs if names.get(p.stem, p.stem) in v_stems]
+    pngs = [p for p in pngs if p not in v_pngs]
+    surface = surf["summaries"][0] if surf["summaries"] else None
     chapters = render.build_chapters(
         tables=table_data, figures=pngs, config=config, env=env, provenance=provenance,
-        verification=v_items, verification_figures=[], available_pdf=with_pdf,
+        verification=ver["items"], verification_figures=v_pngs,
+        verification_paragraphs=ver["paragraphs"], surface=surface,
+        surface_paragraphs=surf["paragraphs"], available_pdf=with_pdf,
         config_text=config_text.rstrip() or None, original_names=names)
-    if v_pngs:
-        ver = next(ch for ch in chapters if ch["key"] == "verification")
-        blocks = render._figure_blocks(v_pngs, "D", (config.get("report") or {}).get("captions") or {},
-                                       "figures/verification", v_pdf, v_names)
-        ver["blocks"] = [b for b in ver["blocks"] if b["kind"] != "missing"] + blocks
     if extra:
         numbers = {c["id"]: i for i, c in enumerate(provenance["cells"], 1)}
         ch3 = next(i for i, ch in enumerate(chapters) if ch["key"] == "ch3")

@@ -22,6 +22,7 @@ CHAPTER_TABLES = {
     "ch3": ("table-3.1", "table-3.2", "table-3.3"),
     "appA": ("table-A-comfort",),
     "appB": ("table-B1",),
+    "verification": ("table-V1-lag", "table-V2-modes", "table-V3-fryba", "table-V4-filters"),
 }
 
 #: chapter key -> figure-name prefixes (lower case); overridable by
@@ -32,6 +33,7 @@ FIGURE_PREFIXES = {
     "appA": ("figa", "fig-a", "fig_a", "appa", "app-a", "app_a", "single", "comfort", "ride"),
     "appB": ("figb", "fig-b", "fig_b", "appb", "app-b", "app_b", "normal"),
     "verification": ("verif", "check", "fryba", "closed"),
+    "surface": ("response_surface", "response-surface"),
     "ch3": ("fig3", "fig-3", "fig_3", "ch3", "two", "twospan", "beam", "history", "time"),
 }
 
@@ -79,7 +81,9 @@ def table_title(table_id: str, title: str) -> str:
     """``Table 3.2 <title>`` unless the title already names its table."""
     if re.match(r"^\s*table\b", title, re.I):
         return title
-    label = "Table " + (table_id[6:] if table_id.startswith("table-") else table_id)
+    short = re.match(r"^table-([A-Z]+\d+)-[a-z]", table_id)  # table-V1-lag -> Table V1
+    label = "Table " + (short.group(1) if short else
+                        table_id[6:] if table_id.startswith("table-") else table_id)
     return f"{label} {title}".strip()
 
 
@@ -167,16 +171,19 @@ def table_model(table: Mapping[str, Any], cell_numbers: Mapping[str, int]) -> di
             header1.append({"text": name, "colspan": 1, "rowspan": 2 if any_paper else 1,
                             "cls": "group"})
     body, compared = [], []
+    flagged = False
     for r in rows:
         out = []
         cells = list(r.get("cells", [])) + [""] * (ncols - len(r.get("cells", [])))
         for j, c in enumerate(cells):
             if is_cell(c):
                 agree = _agrees(c.get("raw"), c.get("paper"))
+                flagged = flagged or "resonant" in c or "paper_underlined" in c
                 entry = {"kind": "cell", "id": c["id"], "value": c["value"],
                          "num": cell_numbers.get(c["id"]), "paper": c.get("paper"),
                          "difference": c.get("difference"), "agree": agree,
-                         "triple": has_paper[j]}
+                         "triple": has_paper[j], "resonant": c.get("resonant"),
+                         "underlined": bool(c.get("paper_underlined"))}
                 out.append(entry)
                 if c.get("paper") is not None:
                     compared.append({"row": r.get("label", ""), "col": col_names[j] if j < len(col_names) else "",
@@ -190,7 +197,19 @@ def table_model(table: Mapping[str, Any], cell_numbers: Mapping[str, int]) -> di
             "caption": str(table.get("caption", "") or ""), "header": [header1, header2] if any_paper
             else [header1], "rows": body, "notes": [str(n) for n in table.get("notes", []) or []],
             "comparison": comparison_text(compared), "any_paper": any_paper,
+            "legend": flag_legend(table) if flagged else [],
             "ncols": 1 + sum(3 if p else 1 for p in has_paper)}
+
+
+def flag_legend(table: Mapping[str, Any]) -> list[str]:
+    """The legend of the two marks of an arrival-rate table (Tables 3.1 and B1)."""
+    tol = table.get("resonance_tolerance")
+    rule = (f"f_a within {100 * float(tol):g}% of f_1 = 1 or f_2 = 1.5622" if tol is not None
+            else "f_a near f_1 = 1 or f_2 = 1.5622")
+    return ["Underlined paper value: the paper underlines it (resonant in the paper). "
+            f"Reproduced value marked with a dagger (and shaded in the HTML version): {rule} (this "
+            "build's flag, config "
+            "resonance_tolerance). The notes list where the two differ."]
 
 
 def comparison_text(compared: list[dict]) -> list[str]:
@@ -273,6 +292,20 @@ def figure_label(stem: str) -> str | None:
     doc = _docstring_caption(stem)
     m = _PAPER_FIG.match(doc) if doc else None
     return f"Figure {m.group(1)}" if m else None
+
+
+def figure_label_from_meta(png: Path) -> str | None:
+    """``Figure V1`` for a figure whose JSON side file has the id ``fig-V1-lag``."""
+    side = png.with_suffix(".json")
+    if not side.exists():
+        return None
+    try:
+        meta = json.loads(side.read_text(encoding="utf-8"))
+    except ValueError:
+        return None
+    fid = str(meta.get("id", "")) if isinstance(meta, Mapping) else ""
+    m = re.match(r"^fig[-_]?([A-Z]+)[-_.]?(\d+)(?:[-_][A-Za-z].*)?$", fid)
+    return f"Figure {m.group(1)}{m.group(2)}" if m else None
 
 
 def assign_figures(figures: Iterable[Path], prefixes: Mapping[str, Iterable[str]],
@@ -433,3 +466,243 @@ snakemake --cores 2            # cases, figures, tables, this report
 gwpaper audit                  # re-hash datasets, recompute every table value
 gwpaper audit --cell ID        # the whole chain behind one value
 snakemake --report report/snakemake.html   # Snakemake's own report"""
+
+
+# ----------------------------------------------------------------------------- methods
+def _get(d: Any, dotted: str, default: Any = None) -> Any:
+    for part in dotted.split("."):
+        if not isinstance(d, Mapping) or part not in d:
+            return default
+        d = d[part]
+    return d
+
+
+def _num(v: Any) -> str:
+    return f"{v:g}" if isinstance(v, (int, float)) and not isinstance(v, bool) else str(v)
+
+
+def _rst_plain(text: str) -> str:
+    """Module-doc text as plain text: ``code`` and *emphasis* marks dropped, lines joined."""
+    text = re.sub(r"``([^`]+)``", r"\1", text)
+    text = re.sub(r":[a-z]+:`~?([^`]+)`", r"\1", text)
+    text = re.sub(r"(?<![\w*])\*([^*\s][^*]*)\*(?![\w*])", r"\1", text)
+    return " ".join(text.split())
+
+
+def solver_method_text(doc: str | None = None) -> list[str]:
+    """The moment solver's method, quoted from the ``gwpaper.moments`` module docstring
+    (read at build time, so the report says what the installed solver does): the
+    default integrator's *Steps.* and *Error.* paragraphs, else its first paragraph."""
+    import inspect
+
+    if doc is None:
+        try:
+            from .. import moments
+        except Exception:  # noqa: BLE001 - the report still builds, saying so
+            return ["(gwpaper.moments could not be imported; its method is not quoted.)"]
+        doc = moments.__doc__ or ""
+    doc = inspect.cleandoc(doc)
+    lines = doc.splitlines()
+    start = next((i for i, ln in enumerate(lines) if re.match(r"^``magnus``", ln)), None)
+    if start is None:
+        paras = [p for p in re.split(r"\n\s*\n", doc) if p.strip()]
+        return [_rst_plain(paras[0])] if paras else []
+    end = next((i for i in range(start + 1, len(lines))
+                if lines[i] and not lines[i][0].isspace()), len(lines))
+    head = _rst_plain(lines[start])
+    paras = [p for p in re.split(r"\n\s*\n", "\n".join(lines[start + 1:end])) if p.strip()]
+    named = {}
+    for para in paras:
+        m = re.match(r"^\s*\*([A-Za-z ]+)\.\*\s*", para)
+        if m:
+            named[m.group(1).strip().lower()] = _rst_plain(para[m.end():])
+    picked = [f"{name.capitalize()}: {named[name]}" for name in ("steps", "error") if name in named]
+    if not picked and paras:
+        picked = [_rst_plain(paras[0])]
+    return [f"Integrator {head}, quoted from the gwpaper.moments module documentation:"] + picked
+
+
+def _fit_ratios(tables: Mapping[str, Mapping], rail_q0: float | None) -> str:
+    """'q0/L^3 of the fitted FRA classes against the paper's rail value', from Table 2-fit."""
+    t = tables.get("table-2-fit")
+    if not t or not rail_q0:
+        return ""
+    cells = {c["id"]: c for r in t.get("rows", []) for c in r.get("cells", []) if is_cell(c)}
+    fits = sorted({cid.split("/")[1] for cid in cells})
+    q_case = [cells[f"table-2-fit/{f}/case_q0_L3"]["raw"] for f in fits
+              if f"table-2-fit/{f}/case_q0_L3" in cells]
+    q_paper = [cells[f"table-2-fit/{f}/q0_L3"]["raw"] for f in fits if f"table-2-fit/{f}/q0_L3" in cells]
+    parts = []
+    if q_case:
+        parts.append(f"the q0/L^3 the fitted cases use is {min(q_case) / rail_q0:.0f} to "
+                     f"{max(q_case) / rail_q0:.0f} times the paper's rail value {rail_q0:g}")
+    if q_paper:
+        parts.append(f"read as q0 = 2 pi S0 (eq. 2.15) {min(q_paper) / rail_q0:.0f} to "
+                     f"{max(q_paper) / rail_q0:.0f} times")
+    return (" For the FRA classes in this build (Table 2-fit), " + "; ".join(parts) + ".") if parts else ""
+
+
+def decision_items(config: Mapping[str, Any], tables: Mapping[str, Mapping] | None = None,
+                   verification_built: bool = False) -> list[tuple[str, str]]:
+    """The decisions this reproduction takes, as (topic, plain text), with the numbers
+    read from the configuration in use and the built tables."""
+    tables = tables or {}
+    d = config.get("defaults") or {}
+    studies = config.get("studies") or {}
+    items: list[tuple[str, str]] = []
+
+    reading = _get(config, "roughness.case_parameters", "ode")
+    how = ("'ode', the filter whose spectrum is the fit: q0 = S0, Delta_c = dc / (2 pi)"
+           if reading == "ode" else "'paper', q0 = 2 pi S0 and Delta_c = dc (eq. 2.15)")
+    items.append(("Wavenumber units of the roughness",
+                  "Eq. 2.9 with r in cycles/m (the paper's figures), S(r) = S0 / (1 + (r dc)^2), and the "
+                  "filter ODE dc h' + h = W with q0 = 2 pi S0 do not describe the same process: in "
+                  "cycles/m the ODE's PSD is q0 / (1 + (2 pi r dc)^2), corner 1/(2 pi dc) instead of 1/dc "
+                  "(same variance q0/(2 dc)). The paper's own rail and road cases are used as printed "
+                  "(q0 = 2 pi S0, Delta_c = dc); cases fitted to the FRA spectra use "
+                  f"roughness.case_parameters = {how}."))
+
+    rail = _get(d, "roughness.q0_L3")
+    items.append(("Roughness fit",
+                  "The first-order fit ties the filter's total (stationary) variance pi S0 / dc to the "
+                  "target's variance over the standard's band (a free least-squares fit runs off to "
+                  "dc -> infinity, since both fall as r^-2)." + _fit_ratios(tables, rail)))
+
+    eight = _get(studies, "axle_count.grid")
+    eight_v = None
+    for axis in eight or []:
+        if isinstance(axis, Mapping) and isinstance(axis.get("variants"), Mapping):
+            eight_v = _get(axis["variants"].get("eight") or {}, "vehicles")
+    if isinstance(eight_v, Mapping):
+        keys = [k for k in ("mu", "eta", "f_k1", "f_k2", "f_c") if k in eight_v]
+        n = eight_v.get("count", 8)
+        length = eight_v.get("length", _get(d, "vehicles.length", 0.5))
+        items.append(("Eight-unit vehicle",
+                      f"{n} units over l/L = {_num(length)} (d_j = j {_num(length)}/{int(n) - 1}), each with "
+                      + ", ".join(f"{k} = {_num(eight_v[k])}" for k in keys)
+                      + f" against the two-unit vehicle's "
+                      + ", ".join(f"{k} = {_num(_get(d, 'vehicles.' + k))}" for k in keys
+                                  if _get(d, "vehicles." + k) is not None)
+                      + ": the same total weight, springs and dashpots and the same unit frequencies. "
+                      "The paper only says the eight units span the wheelbase (config READING, "
+                      "studies.axle_count)."))
+
+    eta = _get(d, "vehicles.eta")
+    if eta is not None:
+        items.append(("Unsprung mass",
+                      f"eta = m/(mbar L) = {_num(eta)} per unit (Chapter 3), not the conference papers' "
+                      "'eta = 0.1 mu'."))
+
+    modes = _get(d, "beam.modes", 6)
+    method = _get(d, "beam.response_method", "modal")
+    conv = _get(studies, "axle_count_converged.base.beam") or {}
+    text = (f"{_num(modes)} beam modes (not stated in the paper) and "
+            f"{'plain modal summation' if method == 'modal' else method.replace('_', ' ')} for every "
+            "paper-method value (all figures, and the columns compared with the paper).")
+    if conv:
+        text += (f" The 'converged' columns of Tables 3.2 and 3.3 use {_num(conv.get('modes', modes))} modes "
+                 f"with {str(conv.get('response_method', 'modal')).replace('_', ' ')} "
+                 "(study axle_count_converged): the static correction of the mode-acceleration method "
+                 "supplies the quasi-static response the truncated modes miss, so bending moments and "
+                 "shears converge with few modes")
+        text += " (Verification, Table V2-modes)." if verification_built else "."
+    items.append(("Number of modes", text))
+
+    items.append(("Smooth approach",
+                  f"approach: {_get(d, 'approach', 'smooth')} (the default): at tau = 0, when the lead unit "
+                  "enters the beam, every unit is in static equilibrium with zero variance, and every "
+                  "unit's roughness filter is already stationary. From tau = 0 every unit, also one still "
+                  "on the approach behind the lead unit, rides on the stationary random surface; the "
+                  "vehicle variances start from zero and overshoot before they settle."))
+
+    items.append(("Moment solver", " ".join(solver_method_text())))
+
+    items.append(("Axle arrival rate",
+                  "f_a = 2 pi f_v / (l/L) with l the distance from the first to the last contact point "
+                  "(this reproduces Table 3.1). For the eight-unit vehicle over l/L = 0.5 the same f_a is "
+                  "quoted; its adjacent contact points, 0.5/7 apart, arrive 7 times as often."))
+
+    ver = config.get("verification")
+    samples = _get(ver, "samples", 4000) if isinstance(ver, Mapping) else None
+    text = ("The moment method gives each unit its own first-order filter and correlates the filters' "
+            "white noises at zero time lag only (rho = exp(-|d_j - d_k|/dc), paper eqs 2.69-2.72); the "
+            "true input of unit j is the lead unit's profile, delayed by d_j in tau (d_j L / V in time). ")
+    if verification_built:
+        text += (f"The verification solves the same cases by Monte Carlo ({_num(samples)} samples per case, "
+                 "config verification), every unit running over one sampled profile with its exact lag. "
+                 "The lag-model error (Table V1-lag) is moments / Monte Carlo - 1 of the maximum variance: "
+                 "an error of the paper's roughness model, not of the solver (with one unit, where the lag "
+                 "model is exact, the two agree within the Monte Carlo error). Expected values are not "
+                 "affected.")
+    else:
+        text += "The exact-lag Monte Carlo check was not built (no verification section in the config)."
+    items.append(("Exact-lag Monte Carlo", text))
+    return items
+
+
+# ------------------------------------------------------------------------ verification
+VERIFICATION_INTRO = (
+    "Checks beyond the paper: the moment solver's lag model of the roughness against exact-lag "
+    "Monte Carlo (V1), the convergence of the beam responses with the number of modes for plain "
+    "modal summation and for the mode-acceleration method (V2), the moving-force limit against the "
+    "closed-form series (V3) and the first-order filter identities (V4). Every table value carries "
+    "a provenance record like the paper's tables; the statements below are computed from the same "
+    "datasets.")
+
+
+# ---------------------------------------------------------------------- response surface
+_SURFACE_RESPONSES = {"v_mid": "v(0.5L)", "M_mid": "M(0.5L)", "M_sup": "M(L)", "S_095": "S(0.95L)",
+                      "a_mid": "v''(0.5L)/g"}
+
+
+def _where(loc: Mapping[str, Any]) -> str:
+    parts = []
+    for key, label, fmt in (("f_v", "f_v", ".3f"), ("l_L", "l/L", ".2f"), ("f_a", "f_a", ".2f")):
+        if isinstance(loc.get(key), (int, float)):
+            parts.append(f"{label} = {format(loc[key], fmt)}")
+    if isinstance(loc.get("speed_kmh"), (int, float)):
+        parts.append(f"{loc['speed_kmh']:.0f} km/h")
+    return ", ".join(parts)
+
+
+def surface_paragraphs(summary: Mapping[str, Any]) -> list[str]:
+    """Plain statements from results/response_surface/summary.json (gwpaper.surface.summary)."""
+    out = []
+    fv, ll = summary.get("f_v"), summary.get("l_L")
+    if isinstance(fv, list) and isinstance(ll, list) and len(fv) >= 3 and len(ll) >= 3:
+        text = (f"{summary.get('cases', int(fv[2]) * int(ll[2]))} cases: f_v = {fv[0]:g} to {fv[1]:g} "
+                f"({int(fv[2])} values) by l/L = {ll[0]:g} to {ll[1]:g} ({int(ll[2])} values)")
+        if summary.get("vehicles_count"):
+            text += f", {summary['vehicles_count']} units"
+        if isinstance(summary.get("roughness_q0_L3"), (int, float)):
+            text += (f", q0/L^3 = {summary['roughness_q0_L3']:g}, dc/L = "
+                     f"{_num(summary.get('roughness_dc_L'))}")
+        out.append(text + ". Each surface is the maximum over the passage of a moment of the DAF.")
+    tol = summary.get("resonance_tolerance")
+    for r, entry in (summary.get("responses") or {}).items():
+        if not isinstance(entry, Mapping):
+            continue
+        name = _SURFACE_RESPONSES.get(r, r)
+        bits = []
+        for key, what in (("max_mean", "max E"), ("max_std", "max sigma"), ("max_design", "max E + 3 sigma")):
+            loc = entry.get(key)
+            if isinstance(loc, Mapping) and isinstance(loc.get("value"), (int, float)):
+                bits.append(f"{what} = {loc['value']:.3g} at {_where(loc)}")
+        near = [(k, entry.get(f"max_design_near_{k}")) for k in ("f_1", "f_2")]
+        near = [(k, v) for k, v in near if isinstance(v, (int, float))]
+        off = entry.get("max_design_off_resonance")
+        if near:
+            ridge = ", ".join(f"{v:.3g} near {k}" for k, v in near)
+            band = f" (f_a within {100 * tol:g}%)" if isinstance(tol, (int, float)) else ""
+            bits.append(f"E + 3 sigma along the resonance lines{band}: {ridge}"
+                        + (f", {off:.3g} elsewhere" if isinstance(off, (int, float)) else ""))
+        pts = entry.get("paper_points")
+        if isinstance(pts, Mapping) and isinstance(pts.get("max_design"), (int, float)):
+            ratio = pts.get("surface_over_points")
+            bits.append(f"the paper's {pts.get('count')} point cases reach at most {pts['max_design']:.3g} "
+                        f"(f_v = {_num(pts.get('f_v'))}, l/L = {_num(pts.get('l_L'))})"
+                        + (f", the whole surface {ratio:.2f} times that" if isinstance(ratio, (int, float))
+                           else ""))
+        if bits:
+            out.append(f"{name}: " + "; ".join(bits) + ".")
+    return out

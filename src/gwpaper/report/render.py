@@ -24,7 +24,7 @@ def _figure_blocks(pngs: list[Path], number: str | None, captions: Mapping[str, 
     for png in pngs:
         stem = png.stem
         name = (original or {}).get(stem, stem)
-        label = C.figure_label(name)
+        label = C.figure_label(name) or C.figure_label_from_meta(png)
         if label is None:
             extra += 1
             label = f"Figure {number}-S{extra}" if number else f"Figure S{extra}"
@@ -52,9 +52,17 @@ def build_chapters(*, tables: Mapping[str, Mapping], figures: list[Path], config
                    env: Mapping[str, Any], provenance: Mapping[str, Any],
                    verification: list[tuple[str, Any]] | None = None,
                    verification_figures: list[Path] | None = None,
+                   verification_paragraphs: list[str] | None = None,
+                   surface: Mapping[str, Any] | None = None,
+                   surface_paragraphs: list[str] | None = None,
                    fig_dir_name: str = "figures", available_pdf: set[str] | None = None,
                    config_text: str | None = None,
                    original_names: Mapping[str, str] | None = None) -> list[dict]:
+    """The report's chapters. ``verification``: legacy (name, data) check files;
+    ``verification_paragraphs``: the verification summary; the verification tables are
+    in ``tables`` (ids of ``content.CHAPTER_TABLES["verification"]``); ``surface``: the
+    response-surface summary, ``surface_paragraphs`` its ready-made statements if any
+    (the chapter is left out without them and its figures)."""
     report_cfg = config.get("report") or {}
     prefixes = report_cfg.get("figure_prefixes") or C.FIGURE_PREFIXES
     captions = report_cfg.get("captions") or {}
@@ -147,7 +155,13 @@ def build_chapters(*, tables: Mapping[str, Mapping], figures: list[Path], config
               "The time histories show the mean and the variance of each beam response's DAF "
               "during and after the passage. Tables 3.2 and 3.3 give their maxima when f_a is in "
               "resonance with the first mode (l/L = 0.5, f_v = 0.08) and with the second "
-              "(l/L = 0.5, f_v = 0.12), for two and for eight contact points."},
+              "(l/L = 0.5, f_v = 0.12), for two and for eight contact points."
+              + (" Beside the values of the paper's method (compared with the paper), their "
+                 "'converged' columns solve the same cases with the mode-acceleration method and "
+                 "more modes, since plain modal summation with few modes has not converged for "
+                 "the bending moments and the shear (Methods; Verification)."
+                 if any("converged" in str(c) for t in ("table-3.2", "table-3.3")
+                        for c in (tables.get(t) or {}).get("columns", [])) else "")},
              *figs("ch3", "3"),
              *tabs("ch3")[1:],
          ]},
@@ -179,9 +193,13 @@ def build_chapters(*, tables: Mapping[str, Mapping], figures: list[Path], config
     ]
     studies = C.studies_details(config)
     readings = C.config_readings(config_text or "")
+    ver_tables = [t for t in C.CHAPTER_TABLES["verification"] if t in tables]
+    ver_built = bool(ver_tables or verification_paragraphs or verification)
     methods = [
         {"kind": "h", "text": "The model"},
         {"kind": "ul", "items": C.MODEL_TEXT},
+        {"kind": "h", "text": "Decisions taken in this reproduction"},
+        {"kind": "dl", "items": C.decision_items(config, tables, verification_built=ver_built)},
         {"kind": "h", "text": "Where the paper is ambiguous"},
         {"kind": "dl", "items": C.AMBIGUITIES},
     ]
@@ -212,13 +230,28 @@ def build_chapters(*, tables: Mapping[str, Mapping], figures: list[Path], config
                      "title": "Methods and reproducibility", "blocks": methods})
     vfigs = _figure_blocks(sorted(verification_figures or []) + by_chapter.get("verification", []),
                            "D", captions, fig_dir_name, available_pdf, original_names)
-    if verification or vfigs:
-        vblocks = C.verification_blocks(verification or [], vfigs)
+    if ver_built or vfigs:
+        vblocks = [{"kind": "p", "text": C.VERIFICATION_INTRO}] if (ver_tables or verification_paragraphs) else []
+        vblocks += [{"kind": "p", "text": str(t)} for t in verification_paragraphs or []]
+        vblocks += [_table_block(tables, t, numbers) for t in ver_tables]
+        vblocks += C.verification_blocks(verification or [], vfigs)
     else:
         vblocks = [{"kind": "missing", "text":
                     "Verification was not built: no results/verification/*.json in this build."}]
     chapters.append({"key": "verification", "number": "D", "appendix": True,
                      "title": "Verification", "blocks": vblocks})
+    sfigs = _figure_blocks(by_chapter.get("surface", []), "E", captions, fig_dir_name, available_pdf,
+                           original_names)
+    if surface or surface_paragraphs or sfigs:
+        sblocks = [{"kind": "p", "text":
+                    "The paper solves a handful of point cases (Table 3.1: f_v 0.06-0.12, l/L 0.4-0.7). "
+                    "The response surface maps the maxima over the passage of E, VAR and E + 3 sigma of "
+                    "the beam DAFs for two units over a grid of span passage rates f_v and spacings l/L, "
+                    "so that the resonance ridges f_a = f_1 and f_a = f_2 can be seen whole."}]
+        sblocks += [{"kind": "p", "text": str(t)} for t in surface_paragraphs or []]
+        sblocks += [{"kind": "p", "text": t} for t in C.surface_paragraphs(surface or {})]
+        chapters.append({"key": "surface", "number": "E", "appendix": True,
+                         "title": "Response surface", "blocks": sblocks + sfigs})
     for ch in chapters:
         ch.setdefault("appendix", False)
     return chapters
@@ -282,8 +315,16 @@ def latex_environment() -> jinja2.Environment:
     return env
 
 
+def _next_letter(chapters) -> str:
+    letters = [ch["number"] for ch in chapters
+               if ch.get("appendix") and isinstance(ch.get("number"), str) and len(ch["number"]) == 1
+               and ch["number"].isalpha()]
+    return chr(ord(max(letters)) + 1) if letters else "A"
+
+
 def _common(chapters, provenance, env, title, labels):
     return {"title": title, "subtitle": C.SUBTITLE, "chapters": chapters,
+            "provenance_appendix": _next_letter(chapters),
             "cells": provenance.get("cells", []), "env": env,
             "built": datetime.now(timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
             "study_labels": labels}

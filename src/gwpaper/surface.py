@@ -1,0 +1,327 @@
+"""Response surface: peak moments of the beam DAFs over a (f_v, l/L) grid (issue 7).
+
+The paper solves a handful of point cases (Table 3.1: f_v 0.06-0.12, l/L 0.4-0.7).
+This sweep maps the maxima over the passage of E, VAR and the design amplification
+E + 3 sigma of every beam response for two units on the rail roughness, over
+f_v = 0.02 .. 0.14 and l/L = 0.1 .. 1.0 (by default 41 x 31 = 1271 cases), so the
+resonance ridges f_a = 2 pi f_v / (l/L) = f_1 = 1 and = f_2 = 1.5622 can be seen whole.
+
+All cases of one l/L share their time grid (tau_end = l/L + spans + 0.5), so a column
+of the grid (every f_v at one l/L) is solved as one batch by
+:func:`gwpaper.moments.response_moments_batch`: the exponentials of all its speeds form
+one batch and the covariance recursion runs once over the stack. The workflow splits the
+l/L columns into a few chunk jobs (:func:`solve_chunk`), each writing one NetCDF with
+dims (f_v, l_L, response); :func:`merge_chunks` joins them and :func:`summary` extracts
+the facts the report quotes (computed from the merged dataset, never typed in).
+
+DAFs are the solver's (:mod:`gwpaper.responses`): beam responses divided by the static
+response of largest magnitude over the passage (same modes), which depends on l/L but
+not on f_v, so it is computed once per column; a_mid is in g.
+"""
+from __future__ import annotations
+
+import copy
+import math
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+import xarray as xr
+
+from . import __version__
+from .case import flatten, load_case
+from .dataset import RESPONSE_LONG_NAMES, RESPONSE_UNITS
+from .errors import InputError
+from .gitinfo import git_state
+from .moments import response_moments_batch
+from .responses import static_peak
+from .solver import output_times
+from .studies import merge_case, normalise_roughness, speed_kmh
+from .system import BEAM_RESPONSES, model_from_case
+
+#: the sweep's settings (config ``response_surface``), filled in by :func:`settings`
+DEFAULTS: dict[str, Any] = {
+    "f_v": {"start": 0.02, "stop": 0.14, "num": 41},
+    "l_L": {"start": 0.10, "stop": 1.00, "num": 31},
+    "chunks": 4,
+    "base": {},  # case overrides on top of the config's defaults
+}
+#: case keys the sweep sets itself (a base may not set them)
+SWEPT = ("f_v", "vehicles.length", "vehicles.positions", "tau_end")
+#: the responses the figures and the summary show
+MAPPED = ("v_mid", "M_mid", "M_sup")
+DESIGN_SIGMAS = 3.0
+
+
+# --------------------------------------------------------------------------- settings
+def _axis(value: Any, name: str) -> dict:
+    if not isinstance(value, Mapping) or set(value) - {"start", "stop", "num"}:
+        raise InputError(f"response_surface.{name}: expected {{start, stop, num}}, got {value!r}")
+    out = {**DEFAULTS[name], **value}
+    for key in ("start", "stop"):
+        v = out[key]
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise InputError(f"response_surface.{name}.{key}: {v!r} is out of range; allowed a number > 0")
+    if out["stop"] <= out["start"]:
+        raise InputError(f"response_surface.{name}: stop {out['stop']!r} must exceed start {out['start']!r}")
+    num = out["num"]
+    if isinstance(num, bool) or not isinstance(num, int) or num < 2:
+        raise InputError(f"response_surface.{name}.num: {num!r} is out of range; allowed an integer >= 2")
+    return {"start": float(out["start"]), "stop": float(out["stop"]), "num": num}
+
+
+def settings(given: Mapping[str, Any] | None = None) -> dict:
+    """The sweep's settings: ``given`` (config ``response_surface``) over :data:`DEFAULTS`,
+    validated. Raises :class:`~gwpaper.errors.InputError` naming the key."""
+    given = dict(given or {})
+    unknown = set(given) - set(DEFAULTS)
+    if unknown:
+        raise InputError(f"response_surface: unknown key(s) {sorted(unknown)}; allowed {sorted(DEFAULTS)}")
+    out = {"f_v": _axis(given.get("f_v", {}), "f_v"), "l_L": _axis(given.get("l_L", {}), "l_L")}
+    chunks = given.get("chunks", DEFAULTS["chunks"])
+    if isinstance(chunks, bool) or not isinstance(chunks, int) or chunks < 1:
+        raise InputError(f"response_surface.chunks: {chunks!r} is out of range; allowed an integer >= 1")
+    out["chunks"] = min(chunks, out["l_L"]["num"])
+    base = given.get("base", {}) or {}
+    if not isinstance(base, Mapping):
+        raise InputError(f"response_surface.base: expected a mapping of case overrides, got {base!r}")
+    for key in SWEPT:
+        node = base
+        for part in key.split("."):
+            node = node.get(part) if isinstance(node, Mapping) else None
+        if node is not None:
+            raise InputError(f"response_surface.base: {key} is set by the sweep; remove it")
+    out["base"] = copy.deepcopy(dict(base))
+    return out
+
+
+def axes(s: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
+    """(f_v values, l/L values) of the grid; rounded to 12 digits so labels print cleanly."""
+    mk = lambda a: np.round(np.linspace(a["start"], a["stop"], a["num"]), 12)
+    return mk(s["f_v"]), mk(s["l_L"])
+
+
+def chunk_columns(s: Mapping[str, Any], index: int) -> np.ndarray:
+    """Indices of the l/L columns chunk ``index`` solves (contiguous, near-equal parts)."""
+    if not 0 <= index < s["chunks"]:
+        raise InputError(f"response_surface chunk {index} does not exist; allowed 0 .. {s['chunks'] - 1}")
+    return np.array_split(np.arange(s["l_L"]["num"]), s["chunks"])[index]
+
+
+def base_case(s: Mapping[str, Any], defaults: Mapping[str, Any] | None = None) -> dict:
+    """The case every grid point starts from: config ``defaults``, then the sweep's ``base``."""
+    case = normalise_roughness(merge_case(defaults or {}, s["base"]))
+    if isinstance(case.get("roughness"), Mapping) and "fit" in case["roughness"]:
+        raise InputError("response_surface: the base case takes its roughness from a fit; "
+                         "give roughness {q0_L3, dc_L} for the sweep")
+    return case
+
+
+# --------------------------------------------------------------------------- solving
+def solve_column(base: Mapping[str, Any], f_v: Sequence[float], l_L: float) -> dict[str, np.ndarray]:
+    """All speeds at one l/L, solved together. Returns arrays of shape (f_v, response):
+    ``max_mean``, ``max_variance``, ``max_design`` (E + 3 sigma), ``tau_max_design``,
+    and ``static_peak`` (response,)."""
+    cases = [load_case(merge_case(base, {"f_v": float(v), "vehicles": {"length": float(l_L)}})) for v in f_v]
+    models = [model_from_case(c) for c in cases]
+    tau = output_times(cases[0])
+    if any(c["tau_end"] != cases[0]["tau_end"] or c["output_points"] != cases[0]["output_points"] for c in cases):
+        raise InputError("response_surface: the cases of one l/L column must share the time grid")
+    s = cases[0]["solver"]
+    if any(c["solver"]["integrator"] != "magnus" for c in cases):
+        raise InputError("response_surface: solver.integrator must be 'magnus' (cases are solved in batches)")
+    if any(c["beam"]["response_method"] != "modal" for c in cases):
+        raise InputError("response_surface: beam.response_method must be 'modal'")
+    names = [r for r in BEAM_RESPONSES]
+    rows_per_model, offsets = [], []
+    for model in models:
+        rows = model.beam_response_rows(tau)
+        present = [r for r in names if r in rows]
+        if present != names:
+            raise InputError("response_surface: needs a two-span beam (M_sup is defined at the interior support)")
+        rows_per_model.append(np.stack([rows[r][0] for r in names], axis=1))  # (k, r, size)
+        offsets.append(np.stack([rows[r][1] for r in names]))  # (r, k)
+    mean, var = response_moments_batch(models, tau, np.stack(rows_per_model), approach=cases[0]["approach"],
+                                       max_step=s["max_step"])
+    mean = mean + np.stack(offsets)
+    # DAF scaling: the static peak depends on positions and modes only, not on f_v
+    peak = np.array([np.nan if r == "a_mid" else static_peak(models[0], r) for r in names])
+    scale = np.where(np.isnan(peak), 1.0, peak)
+    mean = mean / scale[None, :, None]
+    var = np.maximum(var, 0.0) / scale[None, :, None] ** 2
+    design = mean + DESIGN_SIGMAS * np.sqrt(var)
+    return {
+        "max_mean": mean.max(axis=2),
+        "max_variance": var.max(axis=2),
+        "max_design": design.max(axis=2),
+        "tau_max_design": tau[design.argmax(axis=2)],
+        "static_peak": peak,
+    }
+
+
+_DAF = "DAF (response / its static peak) for v, M, S; g for a_mid"
+#: variable -> (long_name, comment)
+_VARIABLES = {
+    "max_mean": ("expected value of the response, maximum over the passage", _DAF),
+    "max_variance": ("variance of the response, maximum over the passage", _DAF + " (squared)"),
+    "max_design": (f"design amplification E + {DESIGN_SIGMAS:g} sigma, maximum over the passage", _DAF),
+    "tau_max_design": ("nondimensional time V t / L of the maximum of E + 3 sigma",
+                       "the lead unit enters the beam at tau = 0"),
+}
+
+
+def _dataset(f_v: np.ndarray, l_L: np.ndarray, columns: list[dict], base: Mapping[str, Any],
+             s: Mapping[str, Any], chunk: int | None) -> xr.Dataset:
+    resp = list(BEAM_RESPONSES)
+    data = {}
+    for name, (long_name, comment) in _VARIABLES.items():
+        arr = np.stack([c[name] for c in columns], axis=1)  # (f_v, l_L, response)
+        data[name] = (("f_v", "l_L", "response"), arr, {"long_name": long_name, "units": "1", "comment": comment})
+    data["static_peak"] = (("l_L", "response"), np.stack([c["static_peak"] for c in columns]),
+                           {"long_name": "static response of largest magnitude over the passage (modal)",
+                            "units": "1", "comment": "NaN for a_mid (reported in g, not as a DAF)"})
+    FV, LL = np.meshgrid(f_v, l_L, indexing="ij")
+    commit, dirty = git_state()
+    attrs = {k: _attr(v) for k, v in flatten(load_case(merge_case(base, {"f_v": float(f_v[0]),
+             "vehicles": {"length": float(l_L[0])}}))).items()
+             if not any(k == key.replace(".", "_") for key in SWEPT)}
+    attrs.update({
+        "Conventions": "CF-1.10",
+        "title": "gwpaper response surface: peak moments of the beam DAFs over speed and unit spacing",
+        "source": f"gwpaper {__version__} (moments/magnus, batched over f_v per l/L)",
+        "method": "moments/magnus",
+        "gwpaper_version": __version__,
+        "git_commit": commit,
+        "git_dirty": int(dirty),
+        "design_sigmas": DESIGN_SIGMAS,
+        "sweep_f_v": np.array([s["f_v"]["start"], s["f_v"]["stop"], s["f_v"]["num"]], dtype=float),
+        "sweep_l_L": np.array([s["l_L"]["start"], s["l_L"]["stop"], s["l_L"]["num"]], dtype=float),
+        "chunks": s["chunks"],
+        "f_a_comment": "f_a = 2 pi f_v / (l/L), l the distance from the first to the last unit (paper Table 3.1)",
+    })
+    if chunk is not None:
+        attrs["chunk"] = chunk
+    return xr.Dataset(
+        data,
+        coords={
+            "f_v": ("f_v", f_v, {"long_name": "speed parameter f_v = (V/L)/omega_1", "units": "1"}),
+            "l_L": ("l_L", l_L, {"long_name": "distance from the first to the last unit / span, l/L",
+                                  "units": "1"}),
+            "response": ("response", resp, {"long_name": "beam response"}),
+            "response_long_name": ("response", [RESPONSE_LONG_NAMES[r] for r in resp]),
+            "response_units": ("response", [RESPONSE_UNITS[r] for r in resp]),
+            "f_a": (("f_v", "l_L"), 2.0 * np.pi * FV / LL,
+                    {"long_name": "axle arrival rate f_a = 2 pi f_v / (l/L)", "units": "1"}),
+        },
+        attrs=attrs,
+    )
+
+
+def _attr(value):
+    if value is None:
+        return "none"
+    if isinstance(value, bool):
+        return int(value)
+    if isinstance(value, (list, tuple)):
+        return np.asarray(value, dtype=float)
+    return value
+
+
+def solve_chunk(s: Mapping[str, Any], defaults: Mapping[str, Any] | None, index: int,
+                log=None) -> xr.Dataset:
+    """The l/L columns of chunk ``index``, every f_v, as a dataset (f_v, l_L, response)."""
+    f_v, l_L = axes(s)
+    base = base_case(s, defaults)
+    cols = chunk_columns(s, index)
+    columns = []
+    for j in cols:
+        columns.append(solve_column(base, f_v, float(l_L[j])))
+        if log:
+            log(f"l/L = {l_L[j]:.4g}: {len(f_v)} speeds")
+    return _dataset(f_v, l_L[cols], columns, base, s, index)
+
+
+def merge_chunks(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
+    """Join chunk datasets along l_L (in order) and check the grid is complete."""
+    if not datasets:
+        raise InputError("response_surface: no chunks to merge")
+    ds = xr.concat(sorted(datasets, key=lambda d: float(d["l_L"][0])), dim="l_L",
+                   data_vars="minimal", coords="minimal", compat="override", combine_attrs="drop_conflicts")
+    expected = int(ds.attrs["sweep_l_L"][2])
+    if ds.sizes["l_L"] != expected or not np.all(np.diff(ds["l_L"].values) > 0):
+        raise InputError(f"response_surface: merged chunks give {ds.sizes['l_L']} l/L columns, expected {expected}")
+    ds.attrs.pop("chunk", None)
+    return ds
+
+
+# --------------------------------------------------------------------------- facts
+def _loc(ds: xr.Dataset, da: xr.DataArray, bridge: Mapping[str, float]) -> dict:
+    i, j = np.unravel_index(int(np.nanargmax(da.values)), da.shape)
+    f_v = float(ds["f_v"][i])
+    l_L = float(ds["l_L"][j])
+    return {"value": float(da.values[i, j]), "f_v": f_v, "l_L": l_L,
+            "f_a": float(ds["f_a"].values[i, j]),
+            "speed_kmh": speed_kmh(f_v, bridge["span_m"], bridge["f1_hz"])}
+
+
+def resonance_frequencies(ds: xr.Dataset) -> tuple[float, float]:
+    """f_1 and f_2 of the dataset's beam (two equal spans: 1 and 1.5622)."""
+    from .beam import make_beam
+
+    beam = make_beam(int(ds.attrs["beam_spans"]), int(ds.attrs["beam_modes"]), float(ds.attrs["beam_damping"]))
+    f = beam.frequencies
+    return float(f[0]), float(f[1])
+
+
+def summary(ds: xr.Dataset, bridge: Mapping[str, float] | None = None,
+            points: Sequence[Sequence[float]] = (), tolerance: float = 0.05) -> dict:
+    """Facts of the surface the report quotes, all computed from ``ds``.
+
+    Per mapped response: where max E, max sigma and max (E + 3 sigma) peak (value, f_v,
+    l/L, f_a, speed for the reference bridge); the largest E + 3 sigma over the paper's
+    point cases ``points`` ((f_v, l/L) pairs on the grid, nearest grid node) against the
+    whole surface; and the largest E + 3 sigma along each resonance line
+    (|f_a / f_i - 1| <= ``tolerance``) against the rest of the surface.
+    """
+    bridge = {"span_m": 20.0, "f1_hz": 7.0, **dict(bridge or {})}
+    f1, f2 = resonance_frequencies(ds)
+    fa = ds["f_a"].values
+    out: dict[str, Any] = {
+        "cases": int(ds.sizes["f_v"] * ds.sizes["l_L"]),
+        "f_v": [float(ds["f_v"].min()), float(ds["f_v"].max()), int(ds.sizes["f_v"])],
+        "l_L": [float(ds["l_L"].min()), float(ds["l_L"].max()), int(ds.sizes["l_L"])],
+        "f_1": f1, "f_2": f2, "resonance_tolerance": tolerance,
+        "reference_bridge": bridge,
+        "roughness_q0_L3": float(ds.attrs["roughness_q0_L3"]),
+        "roughness_dc_L": float(ds.attrs["roughness_dc_L"]),
+        "vehicles_count": int(ds.attrs["vehicles_count"]),
+        "responses": {},
+    }
+    near = {name: np.abs(fa / f - 1.0) <= tolerance for name, f in (("f_1", f1), ("f_2", f2))}
+    idx = [(int(np.abs(ds["f_v"].values - p[0]).argmin()), int(np.abs(ds["l_L"].values - p[1]).argmin()))
+           for p in points]
+    for r in MAPPED:
+        sel = ds.sel(response=r)
+        std = np.sqrt(sel["max_variance"])
+        design = sel["max_design"]
+        entry = {
+            "max_mean": _loc(ds, sel["max_mean"], bridge),
+            "max_std": _loc(ds, std, bridge),
+            "max_design": _loc(ds, design, bridge),
+            "design_min": float(design.min()),
+            "static_peak_range": [float(sel["static_peak"].min()), float(sel["static_peak"].max())],
+        }
+        i, j = np.unravel_index(int(np.nanargmax(design.values)), design.shape)
+        entry["max_design"]["tau"] = float(sel["tau_max_design"].values[i, j])
+        for name, mask in near.items():
+            vals = np.where(mask, design.values, np.nan)
+            entry[f"max_design_near_{name}"] = float(np.nanmax(vals)) if mask.any() else None
+        off = ~(near["f_1"] | near["f_2"])
+        entry["max_design_off_resonance"] = float(np.nanmax(np.where(off, design.values, np.nan))) if off.any() else None
+        if idx:
+            vals = [float(design.values[a, b]) for a, b in idx]
+            k = int(np.argmax(vals))
+            entry["paper_points"] = {"count": len(idx), "max_design": vals[k],
+                                     "f_v": float(ds["f_v"][idx[k][0]]), "l_L": float(ds["l_L"][idx[k][1]]),
+                                     "surface_over_points": entry["max_design"]["value"] / vals[k]}
+        out["responses"][r] = entry
+    return out

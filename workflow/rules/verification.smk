@@ -1,0 +1,203 @@
+# Verification beyond the paper (issue 6), its own study:
+#   lag model   exact-lag Monte Carlo vs the moment solver's lag model
+#               (one unit = control, the paper's two and eight units at f_v 0.08, 0.12)
+#   modes       modal convergence, modal summation vs mode acceleration (2 to 20 modes)
+#   fryba       moving-force limit vs the closed form (single span, undamped, xi = 0.01)
+#   filters     the first-order filter identities of the roughness issue
+# Tables results/tables/table-V{1-lag,2-modes,3-fryba,4-filters}.json (+ .csv, provenance
+# cells), figures results/figures/verification_*.{png,pdf,json}, and
+# results/verification/summary.json = {"paragraphs": [...]} for the report's chapter.
+#
+# Config: the `verification` section of config/config.yaml, {samples, seed} (defaults in
+# the schema: 4000, 20261213). Without that section the study is not part of `all` (the
+# report then says it was not built). Case k of the lag study uses seed + k.
+# Exported: VERIFICATION_TARGETS (file paths; `all` and the report's inputs, through
+# common.smk's verification_targets()). Helpers: common.smk, "verification".
+import re
+import sys as _ver_sys
+
+from gwpaper import verification as gw_verification
+
+_VER = config.get("verification") or {}
+VER_SAMPLES = int(_VER.get("samples", gw_verification.DEFAULT_SAMPLES))
+VER_SEED = int(_VER.get("seed", gw_verification.DEFAULT_SEED))
+#: case name -> case dict (one unit; the axle_count study's two/eight units at f_v 0.08, 0.12)
+VER_CASES = gw_verification.lag_cases(config)
+VER_SEEDS = {name: VER_SEED + k for k, name in enumerate(VER_CASES)}
+VER_CASE_PATTERN = "|".join(re.escape(n) for n in VER_CASES)
+#: the Python that runs Snakemake runs the CLI too (no reliance on PATH)
+VER_PYTHON = _ver_sys.executable
+#: small matrices in a long loop: one BLAS thread per job is faster than two fighting
+VER_ENV = "OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1 MKL_NUM_THREADS=1"
+VER_MC = {name: f"results/verification/lag_model/{name}.nc" for name in VER_CASES}
+VER_MOMENTS = {name: verification_moment_file(name) for name in VER_CASES}
+
+VERIFICATION_TARGETS = (
+    (
+        list(VER_MC.values())
+        + [
+            "results/verification/lag_model/comparison.nc",
+            "results/verification/modes.nc",
+            "results/verification/fryba.nc",
+            "results/verification/filters.nc",
+            "results/verification/summary.json",
+        ]
+        + verification_table_files("table-V1-lag")
+        + verification_table_files("table-V2-modes")
+        + verification_table_files("table-V3-fryba")
+        + verification_table_files("table-V4-filters")
+        + verification_figure_files("verification_lag")
+        + verification_figure_files("verification_modes")
+        + verification_figure_files("verification_fryba")
+        + verification_figure_files("verification_filters")
+    )
+    if "verification" in config
+    else []
+)
+
+
+rule verification_case:
+    output:
+        "results/verification/lag_model/cases/{vcase}.yaml",
+    params:
+        case=lambda wildcards: VER_CASES[wildcards.vcase],
+    wildcard_constraints:
+        vcase=VER_CASE_PATTERN,
+    log:
+        "results/logs/verification/case_{vcase}.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_case.py"
+
+
+rule verification_montecarlo:
+    input:
+        "results/verification/lag_model/cases/{vcase}.yaml",
+    output:
+        "results/verification/lag_model/{vcase}.nc",
+    params:
+        samples=VER_SAMPLES,
+        seed=lambda wildcards: VER_SEEDS[wildcards.vcase],
+        python=VER_PYTHON,
+        env=VER_ENV,
+    wildcard_constraints:
+        vcase=VER_CASE_PATTERN,
+    threads: 1
+    log:
+        "results/logs/verification/montecarlo_{vcase}.log",
+    benchmark:
+        "results/logs/verification/montecarlo_{vcase}.benchmark.tsv"
+    conda:
+        "../envs/gwpaper.yaml"
+    shell:
+        "{params.env} '{params.python}' -m gwpaper.cli solve {input} -o {output} --method montecarlo "
+        "--samples {params.samples} --seed {params.seed} > {log} 2>&1"
+
+
+rule verification_moments:
+    input:
+        "results/verification/lag_model/cases/{vcase}.yaml",
+    output:
+        "results/verification/lag_model/moments/{vcase}.nc",
+    params:
+        python=VER_PYTHON,
+        env=VER_ENV,
+    wildcard_constraints:
+        vcase=VER_CASE_PATTERN,
+    threads: 1
+    log:
+        "results/logs/verification/moments_{vcase}.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    shell:
+        "{params.env} '{params.python}' -m gwpaper.cli solve {input} -o {output} > {log} 2>&1"
+
+
+rule verification_lag_table:
+    input:
+        mc=list(VER_MC.values()),
+        moments=list(VER_MOMENTS.values()),
+    output:
+        comparison="results/verification/lag_model/comparison.nc",
+        json="results/tables/table-V1-lag.json",
+        csv="results/tables/table-V1-lag.csv",
+        figure=verification_figure_files("verification_lag"),
+    params:
+        names=list(VER_CASES),
+        cases=VER_CASES,
+        dpi=config.get("figures", {}).get("dpi", 150),
+    log:
+        "results/logs/verification/lag_table.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_lag.py"
+
+
+rule verification_modes:
+    output:
+        nc="results/verification/modes.nc",
+        json="results/tables/table-V2-modes.json",
+        csv="results/tables/table-V2-modes.csv",
+        figure=verification_figure_files("verification_modes"),
+    params:
+        case=gw_verification.modal_convergence_case(config),
+        dpi=config.get("figures", {}).get("dpi", 150),
+    threads: 1
+    log:
+        "results/logs/verification/modes.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_modes.py"
+
+
+rule verification_fryba:
+    output:
+        nc="results/verification/fryba.nc",
+        json="results/tables/table-V3-fryba.json",
+        csv="results/tables/table-V3-fryba.csv",
+        figure=verification_figure_files("verification_fryba"),
+    params:
+        dpi=config.get("figures", {}).get("dpi", 150),
+    threads: 1
+    log:
+        "results/logs/verification/fryba.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_fryba.py"
+
+
+rule verification_filters:
+    output:
+        nc="results/verification/filters.nc",
+        json="results/tables/table-V4-filters.json",
+        csv="results/tables/table-V4-filters.csv",
+        figure=verification_figure_files("verification_filters"),
+    params:
+        dpi=config.get("figures", {}).get("dpi", 150),
+    threads: 1
+    log:
+        "results/logs/verification/filters.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_filters.py"
+
+
+rule verification_summary:
+    input:
+        comparison="results/verification/lag_model/comparison.nc",
+        modes="results/verification/modes.nc",
+        fryba="results/verification/fryba.nc",
+        filters="results/verification/filters.nc",
+    output:
+        "results/verification/summary.json",
+    log:
+        "results/logs/verification/summary.log",
+    conda:
+        "../envs/gwpaper.yaml"
+    script:
+        "../scripts/verification_summary.py"

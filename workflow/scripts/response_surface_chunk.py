@@ -1,0 +1,20 @@
+"""rule response_surface_chunk: some l/L columns of the response surface -> one NetCDF."""
+import os
+import sys
+
+# small matrices: BLAS threads only contend with the other job on the 2 cores
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+import time
+
+from gwpaper.dataset import write_netcdf
+from gwpaper.surface import solve_chunk
+
+sm = snakemake  # noqa: F821
+start = time.perf_counter()
+ds = solve_chunk(dict(sm.params.settings), dict(sm.params.defaults), int(sm.wildcards.chunk), log=print)
+write_netcdf(ds, sm.output.nc)
+print(f"chunk {sm.wildcards.chunk}: {ds.sizes['f_v']} x {ds.sizes['l_L']} cases in "
+      f"{time.perf_counter() - start:.1f} s")

@@ -1,0 +1,13 @@
+"""rule verification_case: a lag-model case -> a YAML file `gwpaper solve` reads."""
+import sys
+
+sys.stdout = sys.stderr = open(snakemake.log[0], "w", buffering=1)  # noqa: F821
+
+from gwpaper.case import load_case
+from gwpaper.studies import write_case_yaml
+
+sm = snakemake  # noqa: F821
+resolved = load_case(dict(sm.params.case))
+write_case_yaml(resolved, {"study": "verification_lag_model", "case": sm.wildcards.vcase, "coords": {}},
+                sm.output[0])
+print(f"wrote {sm.output[0]}")
