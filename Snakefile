@@ -35,7 +35,6 @@ if os.path.exists(os.path.join(workflow.basedir, "workflow", "rules", "response_
     include: "workflow/rules/response_surface.smk"
 
 
-
 # Report     HTML / LaTeX with every table value traced to its dataset (issue 5)
 if os.path.exists(os.path.join(workflow.basedir, "workflow", "rules", "report.smk")):
 

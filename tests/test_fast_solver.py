@@ -94,16 +94,20 @@ def test_degree_choice_does_not_depend_on_q0():
     assert degrees[0] == degrees[1]
 
 
-def test_batch_solve_equals_single_solves():
-    cases = [load_case({"f_v": f, "vehicles": {"length": 0.4}, "output_points": 401}) for f in (0.03, 0.08, 0.13)]
+@pytest.mark.parametrize("speeds, tol", [((0.08, 0.1, 0.13), 1e-9), ((0.03, 0.08, 0.13), 1e-6)])
+def test_batch_solve_equals_single_solves(speeds, tol):
+    """Several speeds on one grid solved together give the single solves; to
+    interpolation round-off when they use the same Magnus order, to the scheme's error
+    when the slowest speed raises the batch to the sixth order."""
+    cases = [load_case({"f_v": f, "vehicles": {"length": 0.4}, "output_points": 401}) for f in speeds]
     models = [model_from_case(c) for c in cases]
     tau = output_times(cases[0])
     batch = M.solve_moments_batch(models, tau)
     for model, b in zip(models, batch):
         single = M.solve_moments(model, tau)
-        np.testing.assert_allclose(b.mean, single.mean, rtol=0, atol=1e-9 * np.abs(single.mean).max())
+        np.testing.assert_allclose(b.mean, single.mean, rtol=0, atol=tol * np.abs(single.mean).max())
         np.testing.assert_allclose(b.covariance, single.covariance, rtol=0,
-                                   atol=1e-9 * np.abs(single.covariance).max())
+                                   atol=tol * np.abs(single.covariance).max())
 
 
 def test_projected_response_moments_equal_full_moments():
@@ -159,8 +163,8 @@ def test_solve_moments_raises_on_a_broken_covariance(monkeypatch):
     original = M._Propagators.chunk
 
     def broken(self, i0, i1):
-        F, gamma, Qd = original(self, i0, i1)
-        return F, gamma, -Qd
+        F, gamma, (G, W) = original(self, i0, i1)
+        return F, gamma, (G, -10.0 * W)
 
     monkeypatch.setattr(M._Propagators, "chunk", broken)
     with pytest.raises(M.CovarianceError):
@@ -172,13 +176,14 @@ def test_solve_moments_raises_on_a_broken_covariance(monkeypatch):
     {"f_v": 0.14, "vehicles": {"length": 1.0}},
 ])
 def test_response_surface_corners_agree_with_reference(over):
-    """The default Magnus settings at the corners of the response surface (slowest and
-    fastest speed) against the DOP853 reference: maxima of E and VAR of every beam
-    response within 1e-5 (E, relative to max |E|) and 1e-4 (VAR)."""
-    case, model, tau = _model(dict(over, output_points=301))
+    """The default Magnus settings (1001 output points) at the corners of the response
+    surface (slowest and fastest speed) against the DOP853 reference: maxima of E and
+    VAR of every beam response within 1e-5 (E, relative to max |E|) and 1e-4 (VAR).
+    (The midspan acceleration is the most sensitive: ~2e-6 at f_v = 0.02.)"""
+    case, model, tau = _model(over)
     m0, P0 = model.initial_mean(), M.initial_covariance(model, "smooth")
     fast = M.solve_moments(model, tau)
-    ref = M.integrate_ode(model, tau, m0, P0, rtol=1e-10)
+    ref = M.integrate_ode(model, tau, m0, P0, rtol=1e-9)
     for name, (c, d) in model.beam_response_rows(tau).items():
         e_f, e_r = np.einsum("ks,ks->k", c, fast.mean) + d, np.einsum("ks,ks->k", c, ref.mean) + d
         v_f = np.einsum("ks,kst,kt->k", c, fast.covariance, c)

@@ -24,6 +24,8 @@ SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 TINY = {
     "defaults": {"output_points": 101},
     "figures": {"chapter2": False},
+    # no verification section (skipped) and no response surface: a small, fast DAG
+    "response_surface": {"enabled": False},
     "studies": {
         "high_speed_two_span": {
             "label": "Tiny two-case study",
@@ -186,7 +188,7 @@ def test_cluster_generic_executor_with_a_local_submit_script(tmp_path):
 def test_verification_only_with_its_config_section(built):
     _, _, run = built
     counts = job_counts(run.stdout + run.stderr)
-    assert not any(rule.startswith("verification") for rule in counts), counts  # TINY has none
+    assert not any(rule.startswith(("verification", "response_surface")) for rule in counts), counts
 
 
 def test_repository_config_plans_verification_converged_tables_and_report(tmp_path):

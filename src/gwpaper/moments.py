@@ -7,65 +7,79 @@ Two integrators share this interface:
 ``magnus`` (default, fast)
     *Steps.* The time axis is cut at every output time and at every event where A(tau)
     has a kink (a unit entering, crossing the interior support, leaving); each interval
-    is split into equal steps no longer than ``max_step``. On a step [t0, t0 + h] A is
-    replaced by the fourth-order Magnus generator of the system augmented by the
-    constant forcing column, built from the two Gauss points,
-    Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2 [A2, A1]. Its exponential gives the
-    transition matrix F and the forcing increment gamma (mean: m <- F m + gamma); it is
-    exact for constant A, so the fast, lightly damped high modes cost nothing in
-    stability or phase. The noise increment is Simpson's rule on the nodes t0,
-    t0 + h/2, t0 + h with the step's generator,
-    Qd = h/6 (F L L^T F^T + 4 H L L^T H^T + L L^T), H = exp(Omega/2), G = L L^T, made of
-    thin (size x N) factors, so P <- F P F^T + Qd keeps P positive semidefinite by
-    construction.
+    is split into equal steps no longer than ``max_step`` (with the default 1001 output
+    points: one step per output interval). On a step [t0, t0 + h], A is replaced by a
+    Magnus generator Omega of the system augmented by the constant forcing column:
+    fourth order from two Gauss points, Omega = h/2 (A1 + A2) + sqrt(3)/12 h^2 [A2, A1],
+    or sixth order from three (Blanes, Casas & Ros 2000, three commutators). Its
+    exponential gives the transition matrix F and the forcing increment gamma
+    (m <- F m + gamma); it is exact for constant A, so the fast, lightly damped high
+    modes cost nothing in stability or phase. The noise increment is Simpson's rule on
+    t0, t0 + h/2, t0 + h with the step's generator, H = exp(Omega/2), G = q0 L L^T:
+    Qd = h q0/6 (F L L^T F^T + 4 H L L^T H^T + L L^T). The recursion adds it as
+    P <- F (P + W) F^T + (2 sqrt(w) H L)(...)^T + W (w = h q0/6, W = w L L^T, nonzero on
+    the filter block only), so P stays positive semidefinite by construction and no
+    dense Qd is formed.
 
-    *Exponentials.* All steps' exponentials are independent and are computed together
-    by :func:`expm_batch`: scaling and squaring of a Taylor polynomial (Paterson-
-    Stockmeyer evaluation, only matrix products), on the system balanced once per model
-    by a power-of-two diagonal similarity (:func:`scipy.linalg.matrix_balance`: the
-    oscillator blocks [[0, 1], [-omega^2, ...]] become [[0, omega], [-omega, ...]], so
-    the norm drops from omega^2 h to omega h). The degree and the number of squarings
-    are chosen from the batch's largest 1-norm theta so that the truncation bound
-    theta^(m+1)/(m+1)! / (1 - theta/(m+2)) stays below the unit round-off;
+    *Order.* The fourth-order generator's error is largest on the fastest beam mode
+    and grows like (omega_max h)^5 (midspan acceleration: 2e-7 of its peak at
+    omega_max h = 0.4, 1e-4 at 1.5); the sixth-order one is used when omega_max h
+    exceeds ``MAGNUS4_LIMIT`` = 0.5 (8e-7 at 1.5): the paper's 6-mode cases at
+    f_v >= 0.08 run at fourth order, 12 modes and slow speeds at sixth.
+
+    *Exponentials.* Every step's exponential is independent of the others, so they are
+    computed in batches by :func:`expm_batch`: scaling and squaring of a Taylor
+    polynomial (Paterson-Stockmeyer, only matrix products), on the system balanced once
+    per model by a power-of-two diagonal similarity (:func:`scipy.linalg.matrix_balance`:
+    the oscillator blocks [[0, 1], [-omega^2, ...]] become [[0, omega], [-omega, ...]],
+    the norm drops from omega^2 h to omega h). Degree and squarings are chosen from the
+    batch's largest 1-norm theta so that the remainder bound
+    theta^(m+1)/(m+1)! / (1 - theta/(m+2)) is below ``EXPM_TOLERANCE`` (1e-12);
     exp(Omega/2) is the last squaring's input, so H costs nothing extra.
 
     *Structure.* Only the unit-beam coupling blocks of A depend on tau, and only
-    through the contact points s_j = tau - d_j, which move slowly through the smooth
-    mode shapes. So between two events the step's F, gamma and H L are analytic
-    functions of the step's start time (for a fixed step length: on a uniform output
-    grid nearly every step has the same length). They are sampled at Chebyshev-Lobatto
-    points of each event interval, on degrees 8, 16, 32, 64 (nested, so each doubling
-    only adds the new points), until the last two Chebyshev coefficients of every block
-    are below ``INTERPOLATION_TOLERANCE`` (1e-12) of that block's size in the balanced
-    coordinates; every step of the interval is then evaluated from the interpolant.
-    A group too short to gain, or one that does not converge by degree 64, is computed
-    step by step, as are the steps that end at an event. The paper's two-unit case
-    needs about 130 exponentials instead of 1000.
-    Several models that share a time grid (equal size, e.g. a sweep over f_v at fixed
-    l/L) are solved together (:func:`solve_moments_batch`,
-    :func:`response_moments_batch`): their exponentials form one batch and the
-    sequential recursion runs once over a stack of covariances.
+    through the contact points s_j = tau - d_j moving through the smooth mode shapes.
+    Between two events the step's F, gamma and H L are therefore analytic functions of
+    the step's start time (for a fixed step length; on a uniform output grid nearly
+    every step has the same length). They are sampled at Chebyshev-Lobatto points of
+    each event interval, degree 7 first, doubled (nested points: a doubling only adds
+    the new ones) until the estimated interpolation error of every block (the last two
+    Chebyshev coefficients, extrapolated by their decay rate) is below
+    ``INTERPOLATION_TOLERANCE`` (1e-9) of the block's size in the balanced coordinates,
+    or degree 56; then every step of the interval is evaluated from the interpolant.
+    Groups too short to gain, intervals that do not converge, and the steps that end
+    at an event are computed one by one. The paper's two-unit case needs 91
+    exponentials instead of 1000, the eight-unit cases 250-280 (events every 0.07).
+    Models that share a time grid (same numbers of units and modes; a sweep over f_v at
+    fixed l/L) are solved together (:func:`solve_moments_batch`,
+    :func:`response_moments_batch`): their exponentials form one batch, the recursion
+    runs once over the stack of covariances.
 
-    *Error.* O(h^4) per unit time on the homogeneous part; the noise quadrature with
-    the step's frozen generator is O(h^2) but with a small constant, because the
-    time-varying part of A changes on the slow scale of the passage; interpolation adds
-    about 1e-12 per step. Checked (tests/test_moments.py, tests/test_fast_solver.py,
-    benchmarks/bench_solver.py): with the default ``max_step = 0.004`` the maxima of E
-    and VAR of every beam response agree with the ``ode`` integrator at rtol = 1e-11 to
-    about 1e-7 relative for the paper's two- and eight-unit cases (6 and 12 modes,
-    f_v = 0.08 and 0.12) and at the corners of the response surface (f_v = 0.02 and
-    0.14); the interpolated propagators agree with step-by-step exponentials to 1e-10.
+    *Error control and checks.* The interpolation is error-controlled as above (its
+    effect on the moments: below 1e-8 of their size, tests/test_fast_solver.py, against
+    step-by-step exponentials); the Magnus order by omega_max h; the exponential by its
+    remainder bound. Against the ``ode`` integrator at rtol 1e-11 (itself checked
+    against Magnus with max_step / 10), benchmarks/bench_solver.py measures the
+    largest relative error of max E and max VAR over all responses of the paper's two-
+    and eight-unit cases (6 and 12 modes, f_v = 0.08, 0.12): at most 4e-6 (E, the
+    midspan acceleration of the eight-unit 6-mode case) and 8e-6 (VAR, set by the
+    noise quadrature, O(h^2) with a small constant); tests/test_fast_solver.py checks
+    the corners of the response surface (f_v = 0.02 and 0.14) to 1e-5 / 1e-4.
 
 ``ode`` (reference)
     scipy ``solve_ivp`` (DOP853) on the mean and the upper triangle of P, with
     ``rtol`` and ``atol = rtol * 1e-3`` scaled by the initial state. Slow; used to verify
     the fast path.
 
-Outputs are symmetrised, and positive semidefiniteness is checked on the
-correlation-scaled covariance at every output time (:func:`check_covariance`; the
-Magnus path runs the same criterion as a batched Cholesky factorisation of
-R + tolerance I, which succeeds exactly when the smallest eigenvalue of R exceeds
--tolerance, and reports through :func:`check_covariance` when it fails).
+Outputs are symmetrised. Positive semidefiniteness is checked on the correlation-scaled
+covariance (:func:`check_covariance`). The Magnus path runs the same criterion as a
+Cholesky factorisation of P with its diagonal raised by the factor 1 + tolerance
+(congruent to R + tolerance I, which is positive definite exactly when the smallest
+eigenvalue of R exceeds -tolerance), at every output time for systems of up to
+``PSD_FULL_CHECK_STATES`` (32) states and at every ``PSD_STRIDE``-th (4th) output time
+and the last above that: its recursion keeps P positive semidefinite by construction,
+the check guards round-off, and one factorisation per output would cost as much as the
+recursion itself.
 """
 from __future__ import annotations
 
@@ -497,7 +511,14 @@ class _Propagators:
         self.order = 4 if omega_h <= MAGNUS4_LIMIT else 6
         if interpolate and len(self.h):
             self._build(events, tolerance)
-        self.exponentials += int(np.count_nonzero(self.group < 0))
+        direct = np.flatnonzero(self.group < 0)
+        self.exponentials += len(direct)
+        # the steps computed one by one (those at events, few) in one batch, if small
+        self.direct, self.direct_slot = None, None
+        if len(direct) and len(direct) * len(frames) * self.layout["HL"].stop <= _CHUNK_FLOATS * 16:
+            self.direct = _node_values(frames, self.t0[direct], self.h[direct], self.order)
+            self.direct_slot = np.zeros(len(self.h), dtype=int)
+            self.direct_slot[direct] = np.arange(len(direct))
 
     def _build(self, events: np.ndarray, tolerance: float) -> None:
         interval = np.searchsorted(events, self.t0, side="right")
@@ -572,7 +593,11 @@ class _Propagators:
         grp = self.group[i0:i1]
         direct = np.flatnonzero(grp < 0)
         if len(direct):
-            out[:, direct] = _node_values(self.frames, self.t0[i0:i1][direct], self.h[i0:i1][direct], self.order)
+            if self.direct is not None:
+                out[:, direct] = self.direct[:, self.direct_slot[i0 + direct]]
+            else:
+                out[:, direct] = _node_values(self.frames, self.t0[i0:i1][direct], self.h[i0:i1][direct],
+                                              self.order)
         for g in np.unique(grp[grp >= 0]):
             sel = np.flatnonzero(grp == g)  # a group's steps are consecutive
             a, b = int(sel[0]), int(sel[-1]) + 1
@@ -582,7 +607,13 @@ class _Propagators:
         return out
 
     def chunk(self, i0: int, i1: int):
-        """Balanced, step-major Fhat (K, B, n, n), gammahat (K, B, n), Qdhat (K, B, n, n) or None."""
+        """Balanced, step-major Fhat (K, B, n, n), gammahat (K, B, n) and the noise terms.
+
+        The noise increment Qd = h q0/6 (F L L^T F^T + 4 H L L^T H^T + L L^T) is returned
+        as (G, W) with G = 2 sqrt(h q0/6) H L (K, B, n, N) and W = h q0/6 (L L^T)_hh
+        (K, B, N, N), or None on a smooth surface: the recursion adds W to P's filter
+        block before the step (F (P + W) F^T gives the first term), G G^T and W after it.
+        """
         n, N, lay = self.n, self.N, self.layout
         V = np.ascontiguousarray(np.swapaxes(self._packed(i0, i1), 0, 1))  # (K, B, M)
         K, B = V.shape[:2]
@@ -590,18 +621,10 @@ class _Propagators:
         gamma = V[..., lay["gamma"]] * self.gamma_scale
         if not self.noisy:
             return F, gamma, None
-        # Qd = h q0 / 6 (F L L^T F^T + 4 H L L^T H^T + L L^T) = S S^T + w L L^T with
-        # S = [F L, 2 H L] sqrt(w); L is nonzero on the filter states only
-        h = self.h_block
         w = self.q0[None, :] * self.h[i0:i1, None] / 6.0  # (K, B)
-        S = np.empty((K, B, n, 2 * N))
-        np.matmul(F[..., h], self.Lhat[:, h], out=S[..., :N])
-        S[..., N:] = V[..., lay["HL"]].reshape(K, B, n, N)
-        S[..., N:] *= 2.0
-        S *= np.sqrt(w)[..., None, None]
-        Qd = S @ np.ascontiguousarray(np.swapaxes(S, -1, -2))
-        Qd[..., h, h] += w[..., None, None] * self.LLt_h
-        return F, gamma, Qd
+        G = V[..., lay["HL"]].reshape(K, B, n, N) * (2.0 * np.sqrt(w))[..., None, None]
+        W = w[..., None, None] * self.LLt_h
+        return F, gamma, (G, W)
 
 
 # --------------------------------------------------------------------------- recursion
@@ -639,6 +662,8 @@ def _magnus_outputs(frames: Sequence[_Frame], tau_out: np.ndarray, m0: np.ndarra
     Y = np.concatenate([P0 / (2.0 * half_DD), (m0 / d)[:, None, :]], axis=-2)[lead]
     P, m = Y[..., :n, :], Y[..., n, :]
     PT = np.swapaxes(P, -1, -2)  # a view: follows P's in-place updates
+    Ph = P[..., table.h_block, table.h_block]  # the filter block, a view
+    Q = np.empty_like(P)
     T = np.empty_like(Y)
     Tp, Tm = T[..., :n, :], T[..., n, :]
     steps = len(grid) - 1
@@ -647,9 +672,11 @@ def _magnus_outputs(frames: Sequence[_Frame], tau_out: np.ndarray, m0: np.ndarra
     matmul, add = np.matmul, np.add
     for start in range(0, steps, K):
         stop = min(start + K, steps)
-        F, gamma, Qd = table.chunk(start, stop)
+        F, gamma, noise = table.chunk(start, stop)
         F, gamma = F[every], gamma[every]
-        Qd = None if Qd is None else Qd[every]
+        if noise is not None:
+            G, W = noise[0][every], noise[1][every]
+            GT = np.ascontiguousarray(np.swapaxes(G, -1, -2))
         FT = np.ascontiguousarray(np.swapaxes(F, -1, -2))  # BLAS is faster on it than on the view
         flags = is_out[start + 1:stop + 1]
         outs = np.flatnonzero(flags)
@@ -664,11 +691,15 @@ def _magnus_outputs(frames: Sequence[_Frame], tau_out: np.ndarray, m0: np.ndarra
             wc = np.empty((len(outs),) + P.shape)
         o = 0
         for j, flag in enumerate(flags.tolist()):
+            if noise is not None:
+                Ph += W[j]  # Simpson's node at the step's start: F (P + W) F^T
             matmul(Y, FT[j], out=T)  # [P F^T; (F m)^T]
             matmul(F[j], Tp, out=P)
             add(Tm, gamma[j], out=m)
-            if Qd is not None:
-                P += Qd[j]
+            if noise is not None:
+                matmul(G[j], GT[j], out=Q)  # midpoint: 4 w H L L^T H^T
+                P += Q
+                Ph += W[j]  # end: w L L^T
             if flag:
                 wm[o] = m
                 add(P, PT, out=wc[o])
@@ -890,6 +921,6 @@ def response_moments_batch(models: Sequence[Model], tau_out: np.ndarray, rows: n
     for slots, mo, Po in _magnus_outputs(frames, tau_out, m0, P0, max_step, batch):
         _check_outputs(slots, Po, k, PSD_TOLERANCE)
         c = rows[:, slots]  # (B, c, r, n)
-        mean[:, :, slots] = np.einsum("bcrn,bcn->brc", c, mo)
-        var[:, :, slots] = np.einsum("bcrn,bcnm,bcrm->brc", c, Po, c)
+        mean[:, :, slots] = np.matmul(c, mo[..., None])[..., 0].swapaxes(1, 2)
+        var[:, :, slots] = np.sum(np.matmul(c, Po) * c, axis=-1).swapaxes(1, 2)
     return mean, var

@@ -3,8 +3,9 @@
 The paper solves a handful of point cases (Table 3.1: f_v 0.06-0.12, l/L 0.4-0.7).
 This sweep maps the maxima over the passage of E, VAR and the design amplification
 E + 3 sigma of every beam response for two units on the rail roughness, over
-f_v = 0.02 .. 0.14 and l/L = 0.1 .. 1.0 (by default 41 x 31 = 1271 cases), so the
-resonance ridges f_a = 2 pi f_v / (l/L) = f_1 = 1 and = f_2 = 1.5622 can be seen whole.
+f_v = 0.02 .. 0.14 (step 0.0025) and l/L = 0.1 .. 1.0 (step 0.025), by default
+49 x 37 = 1813 cases on a grid that contains the paper's point cases, so the resonance
+ridges f_a = 2 pi f_v / (l/L) = f_1 = 1 and = f_2 = 1.5622 can be seen whole.
 
 All cases of one l/L share their time grid (tau_end = l/L + spans + 0.5), so a column
 of the grid (every f_v at one l/L) is solved as one batch by
@@ -40,8 +41,8 @@ from .system import BEAM_RESPONSES, model_from_case
 
 #: the sweep's settings (config ``response_surface``), filled in by :func:`settings`
 DEFAULTS: dict[str, Any] = {
-    "f_v": {"start": 0.02, "stop": 0.14, "num": 41},
-    "l_L": {"start": 0.10, "stop": 1.00, "num": 31},
+    "f_v": {"start": 0.02, "stop": 0.14, "num": 49},  # step 0.0025: holds 0.06, 0.08, 0.10, 0.12
+    "l_L": {"start": 0.10, "stop": 1.00, "num": 37},  # step 0.025: holds 0.4, 0.5, 0.6, 0.7
     "chunks": 4,
     "base": {},  # case overrides on top of the config's defaults
 }
@@ -92,6 +93,30 @@ def settings(given: Mapping[str, Any] | None = None) -> dict:
             raise InputError(f"response_surface.base: {key} is set by the sweep; remove it")
     out["base"] = copy.deepcopy(dict(base))
     return out
+
+
+def workflow_settings(given: Mapping[str, Any] | None, defaults: Mapping[str, Any]) -> tuple[dict, dict]:
+    """Split config ``response_surface`` (over the workflow's ``defaults``) into the
+    sweep's validated :func:`settings` and the workflow's own keys (those of
+    ``defaults`` that are not the sweep's, e.g. ``enabled``, ``overlay_study``)."""
+    merged = {**dict(defaults), **dict(given or {})}
+    own = {k: merged.pop(k) for k in list(merged) if k in defaults and k not in DEFAULTS}
+    return settings(merged), own  # any other key is unknown: settings() names it
+
+
+def study_points(cases: Sequence[Mapping[str, Any]], defaults: Mapping[str, Any] | None = None) -> list[list[float]]:
+    """Distinct (f_v, l/L) of some case dicts (a study's cases: the paper's points),
+    missing keys taken from ``defaults`` and then from the solver's defaults."""
+    from .case import DEFAULT_CASE
+    from .studies import get_dotted
+
+    points = set()
+    for c in cases:
+        f_v = get_dotted(c, "f_v", get_dotted(defaults or {}, "f_v", DEFAULT_CASE["f_v"]))
+        l_L = get_dotted(c, "vehicles.length", get_dotted(defaults or {}, "vehicles.length",
+                                                         DEFAULT_CASE["vehicles"]["length"]))
+        points.add((float(f_v), float(l_L)))
+    return [list(p) for p in sorted(points)]
 
 
 def axes(s: Mapping[str, Any]) -> tuple[np.ndarray, np.ndarray]:
@@ -254,11 +279,13 @@ def merge_chunks(datasets: Sequence[xr.Dataset]) -> xr.Dataset:
 
 
 # --------------------------------------------------------------------------- facts
-def _loc(ds: xr.Dataset, da: xr.DataArray, bridge: Mapping[str, float]) -> dict:
-    i, j = np.unravel_index(int(np.nanargmax(da.values)), da.shape)
+def _loc(ds: xr.Dataset, values: np.ndarray, bridge: Mapping[str, float]) -> dict:
+    """Value and place (f_v, l/L, f_a, speed) of the largest entry of ``values`` (f_v, l_L);
+    NaN entries are left out (masks)."""
+    i, j = np.unravel_index(int(np.nanargmax(values)), values.shape)
     f_v = float(ds["f_v"][i])
     l_L = float(ds["l_L"][j])
-    return {"value": float(da.values[i, j]), "f_v": f_v, "l_L": l_L,
+    return {"value": float(values[i, j]), "f_v": f_v, "l_L": l_L,
             "f_a": float(ds["f_a"].values[i, j]),
             "speed_kmh": speed_kmh(f_v, bridge["span_m"], bridge["f1_hz"])}
 
@@ -299,29 +326,41 @@ def summary(ds: xr.Dataset, bridge: Mapping[str, float] | None = None,
     near = {name: np.abs(fa / f - 1.0) <= tolerance for name, f in (("f_1", f1), ("f_2", f2))}
     idx = [(int(np.abs(ds["f_v"].values - p[0]).argmin()), int(np.abs(ds["l_L"].values - p[1]).argmin()))
            for p in points]
+    if idx:
+        out["paper_points"] = {
+            "count": len(idx),
+            "f_v": sorted({float(ds["f_v"][a]) for a, _ in idx}),
+            "l_L": sorted({float(ds["l_L"][b]) for _, b in idx}),
+            "largest_grid_offset": float(max(max(abs(float(ds["f_v"][a]) - p[0]), abs(float(ds["l_L"][b]) - p[1]))
+                                             for (a, b), p in zip(idx, points))),
+        }
+    inside = np.zeros(fa.shape, dtype=bool)
+    if idx:  # the paper's grid as a box in (f_v, l/L)
+        fv_pts, ll_pts = [p[0] for p in points], [p[1] for p in points]
+        inside = ((ds["f_v"].values[:, None] >= min(fv_pts) - 1e-12) & (ds["f_v"].values[:, None] <= max(fv_pts) + 1e-12)
+                  & (ds["l_L"].values[None, :] >= min(ll_pts) - 1e-12) & (ds["l_L"].values[None, :] <= max(ll_pts) + 1e-12))
     for r in MAPPED:
         sel = ds.sel(response=r)
-        std = np.sqrt(sel["max_variance"])
-        design = sel["max_design"]
+        design = sel["max_design"].values
         entry = {
-            "max_mean": _loc(ds, sel["max_mean"], bridge),
-            "max_std": _loc(ds, std, bridge),
+            "max_mean": _loc(ds, sel["max_mean"].values, bridge),
+            "max_std": _loc(ds, np.sqrt(sel["max_variance"].values), bridge),
             "max_design": _loc(ds, design, bridge),
-            "design_min": float(design.min()),
-            "static_peak_range": [float(sel["static_peak"].min()), float(sel["static_peak"].max())],
+            "design_min": float(np.min(design)),
         }
-        i, j = np.unravel_index(int(np.nanargmax(design.values)), design.shape)
+        i, j = np.unravel_index(int(np.nanargmax(design)), design.shape)
         entry["max_design"]["tau"] = float(sel["tau_max_design"].values[i, j])
         for name, mask in near.items():
-            vals = np.where(mask, design.values, np.nan)
-            entry[f"max_design_near_{name}"] = float(np.nanmax(vals)) if mask.any() else None
+            entry[f"max_design_near_{name}"] = _loc(ds, np.where(mask, design, np.nan), bridge) if mask.any() else None
         off = ~(near["f_1"] | near["f_2"])
-        entry["max_design_off_resonance"] = float(np.nanmax(np.where(off, design.values, np.nan))) if off.any() else None
+        entry["max_design_off_resonance"] = _loc(ds, np.where(off, design, np.nan), bridge) if off.any() else None
         if idx:
-            vals = [float(design.values[a, b]) for a, b in idx]
+            vals = [float(design[a, b]) for a, b in idx]
             k = int(np.argmax(vals))
-            entry["paper_points"] = {"count": len(idx), "max_design": vals[k],
-                                     "f_v": float(ds["f_v"][idx[k][0]]), "l_L": float(ds["l_L"][idx[k][1]]),
+            entry["paper_points"] = {"max_design": vals[k], "f_v": float(ds["f_v"][idx[k][0]]),
+                                     "l_L": float(ds["l_L"][idx[k][1]]),
                                      "surface_over_points": entry["max_design"]["value"] / vals[k]}
+            entry["max_design_outside_paper_grid"] = (
+                _loc(ds, np.where(~inside, design, np.nan), bridge) if (~inside).any() else None)
         out["responses"][r] = entry
     return out

@@ -1,31 +1,27 @@
 # Response surface (issue 7): max E, max VAR and max (E + 3 sigma) of the beam DAFs over
-# a (f_v, l/L) grid, two units on the rail roughness (gwpaper.surface). 1271 cases are
-# not 1271 jobs: the l/L columns (all speeds of one column share their time grid and
+# a (f_v, l/L) grid, two units on the rail roughness (gwpaper.surface). 1813 cases are
+# not 1813 jobs: the l/L columns (all speeds of one column share their time grid and
 # are solved as one batch) are split into `chunks` jobs, then one merge job (NetCDF +
 # summary JSON for the report) and one figure job. Settings: config
 # `response_surface` over RESPONSE_SURFACE_DEFAULTS (config/README.md).
 from gwpaper import surface as gw_surface
 
-#: defaults of config `response_surface`: the sweep's (gwpaper.surface.DEFAULTS) plus
-#: the workflow's own keys
+#: defaults of config `response_surface`: the sweep's (gwpaper.surface.DEFAULTS: f_v,
+#: l_L, chunks, base) and the workflow's own keys
 RESPONSE_SURFACE_DEFAULTS = {
     **gw_surface.DEFAULTS,
     "enabled": True,
     "overlay_study": "high_speed_two_span",  # its (f_v, l/L) cases are drawn as dots
 }
-
-
-def _response_surface_settings():
-    given = {**RESPONSE_SURFACE_DEFAULTS, **(config.get("response_surface") or {})}
-    workflow_keys = {"enabled": bool(given.pop("enabled")), "overlay_study": given.pop("overlay_study")}
-    try:
-        sweep = gw_surface.settings(given)
-    except InputError as exc:
-        raise WorkflowError(f"config/config.yaml: {exc}") from None
-    return sweep, workflow_keys
-
-
-RS_SWEEP, RS_WORKFLOW = _response_surface_settings()
+try:
+    RS_SWEEP, RS_WORKFLOW = gw_surface.workflow_settings(config.get("response_surface"),
+                                                         RESPONSE_SURFACE_DEFAULTS)
+except InputError as exc:
+    raise WorkflowError(f"config/config.yaml: {exc}") from None
+#: the paper's point cases (the overlay study's f_v, l/L): dots on the maps, and the
+#: summary compares the surface with them
+RS_POINTS = gw_surface.study_points(
+    [c.case for c in STUDIES.get(RS_WORKFLOW["overlay_study"], {}).values()], config.get("defaults", {}))
 RS_DIR = "results/response_surface"
 RS_FIGURES = [f"results/figures/{stem}.{ext}" for stem in ("response-surface-moments", "response-surface-design")
               for ext in ("png", "pdf", "json")]
@@ -33,18 +29,6 @@ RS_FIGURES = [f"results/figures/{stem}.{ext}" for stem in ("response-surface-mom
 RESPONSE_SURFACE_TARGETS = (
     [f"{RS_DIR}/surface.nc", f"{RS_DIR}/summary.json"] + RS_FIGURES if RS_WORKFLOW["enabled"] else []
 )
-
-
-def _rs_points():
-    """(f_v, l/L) of the overlay study's cases (the paper's point cases), if any."""
-    defaults = config.get("defaults", {})
-    points = []
-    for c in STUDIES.get(RS_WORKFLOW["overlay_study"], {}).values():
-        f_v = gw_studies.get_dotted(c.case, "f_v", gw_studies.get_dotted(defaults, "f_v", 0.08))
-        l_L = gw_studies.get_dotted(c.case, "vehicles.length",
-                                    gw_studies.get_dotted(defaults, "vehicles.length", 0.5))
-        points.append([float(f_v), float(l_L)])
-    return sorted({tuple(p) for p in points})
 
 
 rule response_surface_chunk:
@@ -72,7 +56,7 @@ rule response_surface_merge:
         summary=f"{RS_DIR}/summary.json",
     params:
         bridge=config.get("reference_bridge", {}),
-        points=_rs_points(),
+        points=RS_POINTS,
         tolerance=config.get("resonance_tolerance", 0.05),
     log:
         "results/logs/response_surface/merge.log",
@@ -90,7 +74,7 @@ rule response_surface_figure:
     params:
         dpi=config.get("figures", {}).get("dpi", 150),
         bridge=config.get("reference_bridge", {}),
-        points=_rs_points(),
+        points=RS_POINTS,
     log:
         "results/logs/response_surface/figures.log",
     conda:

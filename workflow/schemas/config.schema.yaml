@@ -132,9 +132,16 @@ properties:
         default: 20261213
   response_surface:
     description: >
-      the response-surface sweep (issue 7, workflow/rules/response_surface.smk); its keys
-      are checked by gwpaper.surface.settings
+      the response-surface sweep (issue 7, workflow/rules/response_surface.smk); the
+      types are checked here, the keys and ranges by gwpaper.surface.settings
     type: object
+    properties:
+      enabled: {type: boolean}
+      f_v: {$ref: "#/$defs/sweep_axis"}
+      l_L: {$ref: "#/$defs/sweep_axis"}
+      chunks: {type: integer, minimum: 1}
+      base: {$ref: "#/$defs/case"}
+      overlay_study: {type: string}
   studies:
     description: study name -> study; each study expands into named cases
     type: object
@@ -144,6 +151,13 @@ properties:
 
 $defs:
   safe_name: {type: string, pattern: "^[A-Za-z0-9][A-Za-z0-9._-]*$"}
+  sweep_axis:
+    type: object
+    additionalProperties: false
+    properties:
+      start: {type: number, exclusiveMinimum: 0}
+      stop: {type: number, exclusiveMinimum: 0}
+      num: {type: integer, minimum: 2}
   study_name: {type: string, pattern: "^[A-Za-z][A-Za-z0-9_]*$"}
 
   # ---- one field each, so that case overrides and axis values share the ranges

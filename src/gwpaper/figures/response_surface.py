@@ -67,7 +67,8 @@ def _panel(ax, ds, response, stat, f1, f2, points, bridge):
         pts = np.asarray(points, dtype=float)
         ax.plot(pts[:, 0], pts[:, 1], "o", ms=3, mfc="none", mec="red", mew=0.8, label="paper's cases")
     i, j = np.unravel_index(int(np.nanargmax(Z)), Z.shape)
-    ax.plot(f_v[j], l_L[i], "*", ms=9, color="orange", mec="black", mew=0.5, label=f"peak {Z[i, j]:.3g}")
+    ax.plot(f_v[j], l_L[i], "*", ms=10, color="orange", mec="black", mew=0.5, label=f"peak {Z[i, j]:.3g}",
+            clip_on=False, zorder=5)
     ax.set_xlim(f_v.min(), f_v.max())
     ax.set_ylim(l_L.min(), l_L.max())
     ax.set_xlabel(r"speed parameter $f_v$", fontsize=8)

@@ -246,8 +246,8 @@ def build_chapters(*, tables: Mapping[str, Mapping], figures: list[Path], config
         sblocks = [{"kind": "p", "text":
                     "The paper solves a handful of point cases (Table 3.1: f_v 0.06-0.12, l/L 0.4-0.7). "
                     "The response surface maps the maxima over the passage of E, VAR and E + 3 sigma of "
-                    "the beam DAFs for two units over a grid of span passage rates f_v and spacings l/L, "
-                    "so that the resonance ridges f_a = f_1 and f_a = f_2 can be seen whole."}]
+                    "the beam DAFs over a grid of span passage rates f_v and spacings l/L, so that the "
+                    "resonance ridges f_a = f_1 and f_a = f_2 can be seen whole."}]
         sblocks += [{"kind": "p", "text": str(t)} for t in surface_paragraphs or []]
         sblocks += [{"kind": "p", "text": t} for t in C.surface_paragraphs(surface or {})]
         chapters.append({"key": "surface", "number": "E", "appendix": True,
