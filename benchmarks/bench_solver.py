@@ -14,7 +14,10 @@ with 12 modes; f_v = 0.08 and 0.12; default 1001 output points) with
 
 Timing: ``--runs`` alternating runs of each (the order flips every round), median wall
 time of each and the ratio of the medians. Peak memory: ``tracemalloc`` peak of one
-extra, untimed run of each (numpy reports its buffers to tracemalloc).
+extra, untimed run of each (numpy reports its buffers to tracemalloc). ``exps``: the
+matrix exponentials the project's solver computes for the case (one per step would be
+``steps``). The last block times the speeds of one vehicle solved together
+(:func:`gwpaper.moments.solve_moments_batch`), per case.
 
 Accuracy: both results go through the project's response code
 (:func:`gwpaper.responses.beam_responses`, :func:`~gwpaper.responses.vehicle_responses`),
@@ -145,6 +148,16 @@ def peak_memory(fn, *args) -> float:
         tracemalloc.stop()
 
 
+def exponentials(model, tau: np.ndarray, max_step: float) -> int:
+    """Matrix exponentials the project's solver computes (interpolation nodes and the
+    steps at events), against one per step for a step-by-step exponential integrator."""
+    from gwpaper import moments
+
+    events = moments.event_times(model)
+    grid, _ = moments._fine_grid(tau, events, max_step)
+    return moments._Propagators([moments._frame(model)], grid, events).exponentials
+
+
 def bench_case(label: str, case: dict, runs: int) -> dict:
     model = model_from_case(case)
     tau = output_times(case)
@@ -173,6 +186,7 @@ def bench_case(label: str, case: dict, runs: int) -> dict:
     med_p, med_b = statistics.median(t_proj), statistics.median(t_base)
     return {
         "case": label, "states": model.size, "steps": len(tau) - 1, "runs": runs,
+        "exponentials": exponentials(model, tau, case["solver"]["max_step"]),
         "project_s": med_p, "baseline_s": med_b, "speedup": med_b / med_p,
         "project_runs_s": t_proj, "baseline_runs_s": t_base,
         "project_peak_MB": mem_proj, "baseline_peak_MB": mem_base,
@@ -198,12 +212,13 @@ def bench_batched(runs: int) -> list[dict]:
 
 
 def table(rows: list[dict]) -> str:
-    head = (f"{'case':<32} {'n':>3} {'project':>9} {'baseline':>9} {'ratio':>7} {'mem MB':>13} "
+    head = (f"{'case':<32} {'n':>3} {'exps':>5} {'project':>9} {'baseline':>9} {'ratio':>7} {'mem MB':>13} "
             f"{'project err E/VAR':>19} {'baseline err E/VAR':>19} {'ref-ref E/VAR':>17}")
     lines = [head, "-" * len(head)]
     for r in rows:
         lines.append(
-            f"{r['case']:<32} {r['states']:>3} {r['project_s'] * 1e3:>7.1f}ms {r['baseline_s']:>8.2f}s "
+            f"{r['case']:<32} {r['states']:>3} {r['exponentials']:>5} {r['project_s'] * 1e3:>7.1f}ms "
+            f"{r['baseline_s']:>8.2f}s "
             f"{r['speedup']:>6.1f}x {r['project_peak_MB']:>5.1f}/{r['baseline_peak_MB']:>6.1f} "
             f"{r['project_err_E']:>9.1e}/{r['project_err_VAR']:<9.1e} "
             f"{r['baseline_err_E']:>9.1e}/{r['baseline_err_VAR']:<9.1e} "

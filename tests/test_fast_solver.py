@@ -84,6 +84,17 @@ def test_interpolated_propagators_match_step_by_step(over):
     assert table.exponentials < 0.6 * (len(grid) - 1)
 
 
+def test_small_chunks_give_the_same_moments(monkeypatch):
+    """Chunking (and computing the steps at events chunk by chunk, the path of large
+    systems) does not change the result."""
+    case, model, tau = _model({"vehicles": EIGHT, "output_points": 301})
+    ref = M.solve_moments(model, tau)
+    monkeypatch.setattr(M, "_CHUNK_FLOATS", 1024)  # 16-step chunks, no precomputed event steps
+    small = M.solve_moments(model, tau)
+    np.testing.assert_allclose(small.mean, ref.mean, rtol=0, atol=1e-13 * np.abs(ref.mean).max())
+    np.testing.assert_allclose(small.covariance, ref.covariance, rtol=0, atol=1e-13 * np.abs(ref.covariance).max())
+
+
 def test_degree_choice_does_not_depend_on_q0():
     """A smooth and a rough surface interpolate with the same degrees (same means)."""
     frames = [M._frame(_model({"roughness": {"q0_L3": q}})[1]) for q in (0.0, 1e-6)]

@@ -104,14 +104,14 @@ START_DEGREE, MAX_DEGREE = 7, 56
 #: largest omega_max h (fastest beam mode times the step) at which the fourth-order Magnus
 #: generator is used; the sixth-order one above
 MAGNUS4_LIMIT = 0.5
-#: floats per array in one batch of exponentials, and per step-major array in one chunk
-#: of the recursion (1 and 2 MB): small temporaries are recycled by the allocator
-#: instead of being mapped and faulted in afresh, which costs more than the arithmetic
+#: floats per array in one batch of exponentials (256 kB) and per step-major array in
+#: one chunk of the recursion (2 MB): at these matrix sizes a pass over memory costs
+#: about as much as a matrix product, so the working set is kept near the caches
 _EXPM_BATCH_FLOATS = 1 << 15
 _CHUNK_FLOATS = 1 << 18
 _UNIT_ROUNDOFF = 2.0**-53
 #: Taylor remainder bound of the step exponentials: far below the interpolation
-#: tolerance and the Magnus error, and two matrix products per step cheaper than u
+#: tolerance and the Magnus error, and a product or two per exponential cheaper than u
 EXPM_TOLERANCE = 1e-12
 #: above this many states the PSD check runs on every PSD_STRIDE-th output time (and the
 #: last): the Magnus recursion keeps P positive semidefinite by construction, the check
@@ -477,8 +477,8 @@ class _Interpolant:
 
 
 class _Propagators:
-    """F, gamma and Qd of every step of a grid, for a batch of models, chunk by chunk,
-    in the balanced coordinates X = D Xhat of each model.
+    """F, gamma and the noise terms of every step of a grid, for a batch of models,
+    chunk by chunk, in the balanced coordinates X = D Xhat of each model.
 
     Steps are grouped by event interval and step length; a group's packed values are
     Chebyshev-interpolated in the step's start time when that converges and saves work
@@ -635,7 +635,7 @@ def _magnus_outputs(frames: Sequence[_Frame], tau_out: np.ndarray, m0: np.ndarra
     """Yield (output slots, means (B, c, n), covariances (B, c, n, n)) chunk by chunk.
 
     m0 (B, n), P0 (B, n, n). The recursion runs in the balanced coordinates
-    Xhat = D^-1 X on Y = [P | m] (the mean rides along as one more column of the first
+    Xhat = D^-1 X on Y = [P; m^T] (the mean rides along as one more row of the first
     product); outputs are scaled back and symmetrised. With ``out`` = (means (B, k, n),
     covariances (B, k, n, n)) they are written there and the yielded arrays are views.
     """
@@ -790,14 +790,13 @@ def integrate_ode(model: Model, tau_out: np.ndarray, m0: np.ndarray, P0: np.ndar
 
 
 # --------------------------------------------------------------------------- checks
-def _correlation(P: np.ndarray, symmetric: bool = False) -> np.ndarray:
+def _correlation(P: np.ndarray) -> np.ndarray:
     """D^-1/2 P D^-1/2 with an identity row for states of zero variance; raises on
-    asymmetry (unless ``symmetric``: P is known to be symmetrised) or a negative variance."""
-    if not symmetric:
-        scale = max(float(np.max(np.abs(P))), 1e-300)
-        asym = np.max(np.abs(P - np.swapaxes(P, 1, 2))) / scale
-        if asym > 1e-12:
-            raise CovarianceError(f"covariance is not symmetric (relative asymmetry {asym:.2e})")
+    asymmetry or a negative variance."""
+    scale = max(float(np.max(np.abs(P))), 1e-300)
+    asym = np.max(np.abs(P - np.swapaxes(P, 1, 2))) / scale
+    if asym > 1e-12:
+        raise CovarianceError(f"covariance is not symmetric (relative asymmetry {asym:.2e})")
     d = np.diagonal(P, axis1=1, axis2=2)
     dmax = np.max(np.abs(d), axis=1, keepdims=True)
     if np.any(d < -1e-12 * np.maximum(dmax, 1e-300)):

@@ -304,10 +304,13 @@ def summary(ds: xr.Dataset, bridge: Mapping[str, float] | None = None,
     """Facts of the surface the report quotes, all computed from ``ds``.
 
     Per mapped response: where max E, max sigma and max (E + 3 sigma) peak (value, f_v,
-    l/L, f_a, speed for the reference bridge); the largest E + 3 sigma over the paper's
-    point cases ``points`` ((f_v, l/L) pairs on the grid, nearest grid node) against the
-    whole surface; and the largest E + 3 sigma along each resonance line
-    (|f_a / f_i - 1| <= ``tolerance``) against the rest of the surface.
+    l/L, f_a, speed for the reference bridge: ``max_mean``, ``max_std``, ``max_design``);
+    the largest E + 3 sigma along each resonance line (|f_a / f_i - 1| <= ``tolerance``:
+    ``max_design_near_f_1``, ``_f_2``, a value, with ``..._at`` its place) and off them
+    (``max_design_off_resonance``); over the paper's point cases ``points`` ((f_v, l/L)
+    pairs, nearest grid node: ``paper_points``, with the whole surface's ratio to them)
+    and outside the box they span (``max_design_outside_paper_grid``). Top level: the
+    grid, the case (units, roughness), f_1, f_2 and how far the points lie from the grid.
     """
     bridge = {"span_m": 20.0, "f1_hz": 7.0, **dict(bridge or {})}
     f1, f2 = resonance_frequencies(ds)
@@ -350,14 +353,15 @@ def summary(ds: xr.Dataset, bridge: Mapping[str, float] | None = None,
         }
         i, j = np.unravel_index(int(np.nanargmax(design)), design.shape)
         entry["max_design"]["tau"] = float(sel["tau_max_design"].values[i, j])
-        for name, mask in near.items():
-            entry[f"max_design_near_{name}"] = _loc(ds, np.where(mask, design, np.nan), bridge) if mask.any() else None
         off = ~(near["f_1"] | near["f_2"])
-        entry["max_design_off_resonance"] = _loc(ds, np.where(off, design, np.nan), bridge) if off.any() else None
+        for key, mask in (("near_f_1", near["f_1"]), ("near_f_2", near["f_2"]), ("off_resonance", off)):
+            loc = _loc(ds, np.where(mask, design, np.nan), bridge) if mask.any() else None
+            entry[f"max_design_{key}"] = loc["value"] if loc else None
+            entry[f"max_design_{key}_at"] = loc
         if idx:
             vals = [float(design[a, b]) for a, b in idx]
             k = int(np.argmax(vals))
-            entry["paper_points"] = {"max_design": vals[k], "f_v": float(ds["f_v"][idx[k][0]]),
+            entry["paper_points"] = {"count": len(idx), "max_design": vals[k], "f_v": float(ds["f_v"][idx[k][0]]),
                                      "l_L": float(ds["l_L"][idx[k][1]]),
                                      "surface_over_points": entry["max_design"]["value"] / vals[k]}
             entry["max_design_outside_paper_grid"] = (
