@@ -3,6 +3,12 @@
 # report. The physics lives in the gwpaper package; the rules only wire files together.
 import os
 
+# Small dense matrices in long sequential loops: one BLAS thread per job is faster than
+# two threads fighting over two cores (measured 5-9x on this machine), and jobs already
+# run in parallel. Set before any rule imports numpy; a user's own setting wins.
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+
 from snakemake.utils import min_version, validate
 
 min_version("9.0")

@@ -92,6 +92,16 @@ verification:
   samples: 4000         # Monte Carlo samples per lag-model case
   seed: 20261213        # case k of the lag study uses seed + k
 
+# Response surface (issue 7): peak moments of the beam DAFs over speed and unit spacing,
+# two units on `defaults` (rail roughness); the grid holds the paper's Table 3.1 cases.
+response_surface:
+  enabled: true
+  f_v: {start: 0.02, stop: 0.14, num: 49}   # step 0.0025
+  l_L: {start: 0.10, stop: 1.00, num: 37}   # step 0.025
+  chunks: 4
+  base: {}                                  # case overrides over `defaults`
+  overlay_study: high_speed_two_span
+
 # The grid of the normal-speed conference paper's Table 1 (f_a only: no solve needed).
 arrival_rate_grids:
   table-B1:

@@ -21,10 +21,12 @@ RESPONSE_LONG_NAMES = {
     "S_095": "shear force at 0.95L S(0.95L)",
     "a_mid": "beam acceleration at midspan v''(0.5L)/g",
 }
+_UMASK = os.umask(0)
+os.umask(_UMASK)
 RESPONSE_UNITS = {"v_mid": "1", "M_mid": "1", "M_sup": "1", "S_095": "1", "a_mid": "g"}
 
 
-def _attr_value(value):
+def attr_value(value):
     """netCDF attributes cannot be None or bool; lists become arrays."""
     if value is None:
         return "none"
@@ -37,7 +39,7 @@ def _attr_value(value):
 
 def case_attributes(case: dict, method: str) -> dict:
     commit, dirty = git_state()
-    attrs = {k: _attr_value(v) for k, v in flatten(case).items()}
+    attrs = {k: attr_value(v) for k, v in flatten(case).items()}
     f_a = arrival_rate(case["f_v"], case["vehicles"]["length"])
     attrs.update({
         "Conventions": "CF-1.10",
@@ -110,6 +112,7 @@ def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
     os.close(fd)
     try:
         ds.to_netcdf(tmp, engine="netcdf4")
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes 0600; give the file the usual mode
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -733,6 +733,9 @@ def _collect(frames, tau_out, m0, P0, max_step, batch, interpolate, check: float
     for slots, _, Po in _magnus_outputs(frames, tau_out, m0, P0, max_step, batch, interpolate, out=(means, covs)):
         if check is not None:
             _check_outputs(slots, Po, len(tau_out), check)
+    if not (np.all(np.isfinite(means)) and np.all(np.isfinite(covs))):
+        raise CovarianceError("the moments are not finite: the integration diverged; "
+                              "lower solver.max_step or check for an extremely stiff unit")
     return [Moments(tau=tau_out, mean=means[b], covariance=covs[b]) for b in range(B)]
 
 

@@ -76,22 +76,31 @@ def static_history(model: Model, name: str, tau) -> np.ndarray:
     return model.static_modal_coordinates(np.asarray(tau, dtype=float)) @ _static_row(model, name)
 
 
-def static_peak(model: Model, name: str) -> float:
-    """Static value of largest magnitude over the passage.
+def static_peaks(model: Model, names) -> dict[str, float]:
+    """Static value of largest magnitude over the passage, for each response in ``names``.
 
-    A dense grid (every 1e-4 of tau over the passage) brackets the peak, then a bounded
-    scalar search refines it to 1e-12 in tau.
+    A dense grid (every 1e-4 of tau over the passage, shared by all responses) brackets
+    each peak, then a bounded scalar search refines it to 1e-12 in tau.
     """
     end = model.units.d[-1] + model.beam.length
     tau = np.linspace(0.0, end, int(end * 1e4) + 1)
-    c = _static_row(model, name)
-    values = model.static_modal_coordinates(tau) @ c
-    i = int(np.argmax(np.abs(values)))
-    lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)]
-    f = lambda t: model.static_modal_coordinates(np.array([t])) @ c
-    res = minimize_scalar(lambda t: -abs(f(t)[0]), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
-    best = float(f(res.x)[0])
-    return best if abs(best) >= abs(values[i]) else float(values[i])
+    Y = model.static_modal_coordinates(tau)
+    peaks = {}
+    for name in names:
+        c = _static_row(model, name)
+        values = Y @ c
+        i = int(np.argmax(np.abs(values)))
+        lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)]
+        f = lambda t: model.static_modal_coordinates(np.array([t])) @ c
+        res = minimize_scalar(lambda t: -abs(f(t)[0]), bounds=(lo, hi), method="bounded", options={"xatol": 1e-12})
+        best = float(f(res.x)[0])
+        peaks[name] = best if abs(best) >= abs(values[i]) else float(values[i])
+    return peaks
+
+
+def static_peak(model: Model, name: str) -> float:
+    """Static value of largest magnitude over the passage (see :func:`static_peaks`)."""
+    return static_peaks(model, [name])[name]
 
 
 def _check_method(method: str) -> None:
@@ -194,6 +203,9 @@ def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dic
     """Per beam response: mean, variance, static (DAF units; g for a_mid), and the peak."""
     tau = moments.tau
     rows = response_rows(model, tau, method)
+    static_names = [r for r in BEAM_RESPONSES if r in rows and r != "a_mid"]
+    peaks = (static_peaks(model, static_names) if method == "modal"
+             else {r: exact_static_peak(model, r) for r in static_names})
     out = {}
     for name in BEAM_RESPONSES:
         if name not in rows:
@@ -205,7 +217,7 @@ def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dic
         if name == "a_mid":
             out[name] = {"mean": rm.mean, "variance": rm.variance, "static": np.full(tau.shape, np.nan), "peak": np.nan}
             continue
-        peak = static_peak_for(model, name, method)
+        peak = peaks[name]
         out[name] = {
             "mean": rm.mean / peak,
             "variance": rm.variance / peak**2,

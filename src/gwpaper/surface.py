@@ -30,11 +30,11 @@ import xarray as xr
 
 from . import __version__
 from .case import flatten, load_case
-from .dataset import RESPONSE_LONG_NAMES, RESPONSE_UNITS
+from .dataset import RESPONSE_LONG_NAMES, RESPONSE_UNITS, attr_value
 from .errors import InputError
 from .gitinfo import git_state
 from .moments import response_moments_batch
-from .responses import static_peak
+from .responses import static_peaks
 from .solver import output_times
 from .studies import merge_case, normalise_roughness, speed_kmh
 from .system import BEAM_RESPONSES, model_from_case
@@ -169,7 +169,8 @@ def solve_column(base: Mapping[str, Any], f_v: Sequence[float], l_L: float) -> d
                                        max_step=s["max_step"])
     mean = mean + np.stack(offsets)
     # DAF scaling: the static peak depends on positions and modes only, not on f_v
-    peak = np.array([np.nan if r == "a_mid" else static_peak(models[0], r) for r in names])
+    peaks = static_peaks(models[0], [r for r in names if r != "a_mid"])
+    peak = np.array([peaks.get(r, np.nan) for r in names])
     scale = np.where(np.isnan(peak), 1.0, peak)
     mean = mean / scale[None, :, None]
     var = np.maximum(var, 0.0) / scale[None, :, None] ** 2
@@ -206,7 +207,7 @@ def _dataset(f_v: np.ndarray, l_L: np.ndarray, columns: list[dict], base: Mappin
                             "units": "1", "comment": "NaN for a_mid (reported in g, not as a DAF)"})
     FV, LL = np.meshgrid(f_v, l_L, indexing="ij")
     commit, dirty = git_state()
-    attrs = {k: _attr(v) for k, v in flatten(load_case(merge_case(base, {"f_v": float(f_v[0]),
+    attrs = {k: attr_value(v) for k, v in flatten(load_case(merge_case(base, {"f_v": float(f_v[0]),
              "vehicles": {"length": float(l_L[0])}}))).items()
              if not any(k == key.replace(".", "_") for key in SWEPT)}
     attrs.update({
@@ -239,16 +240,6 @@ def _dataset(f_v: np.ndarray, l_L: np.ndarray, columns: list[dict], base: Mappin
         },
         attrs=attrs,
     )
-
-
-def _attr(value):
-    if value is None:
-        return "none"
-    if isinstance(value, bool):
-        return int(value)
-    if isinstance(value, (list, tuple)):
-        return np.asarray(value, dtype=float)
-    return value
 
 
 def solve_chunk(s: Mapping[str, Any], defaults: Mapping[str, Any] | None, index: int,

@@ -135,6 +135,8 @@ properties:
       the response-surface sweep (issue 7, workflow/rules/response_surface.smk); the
       types are checked here, the keys and ranges by gwpaper.surface.settings
     type: object
+    additionalProperties: false
+    default: {}
     properties:
       enabled: {type: boolean}
       f_v: {$ref: "#/$defs/sweep_axis"}
