@@ -314,13 +314,6 @@ def _unit_noise_factor(model: Model) -> np.ndarray:
     return L
 
 
-def noise_factor(model: Model) -> np.ndarray | None:
-    """L with B Q B^T = L L^T (size x N), or None on a smooth surface."""
-    if model.q0_L3 == 0.0:
-        return None
-    return math.sqrt(model.q0_L3) * _unit_noise_factor(model)
-
-
 def _frame(model: Model) -> _Frame:
     A0 = model.constant_matrix()
     C = model.forcing()

@@ -88,7 +88,7 @@ from scipy.linalg import matrix_balance
 
 from .dataset import build_dataset
 from .moments import SQRT3, _fine_grid, event_times, expm_batch, initial_covariance
-from .responses import response_rows, static_history_for, static_peak_for
+from .responses import response_rows, static_history_for, static_peaks_for
 from .system import BEAM_RESPONSES, Model, model_from_case
 
 #: samples advanced together (memory: a few (state x batch) arrays and the profile window)
@@ -281,6 +281,7 @@ def output_rows(model: Model, tau_out: np.ndarray, method: str) -> OutputRows:
     rows = response_rows(model, tau_out, method)
     names, cs, ds = [], [], []
     static = {}
+    peaks = static_peaks_for(model, [r for r in BEAM_RESPONSES if r in rows and r != "a_mid"], method)
     for name in BEAM_RESPONSES:
         if name not in rows:
             continue
@@ -289,7 +290,7 @@ def output_rows(model: Model, tau_out: np.ndarray, method: str) -> OutputRows:
             scale = 1.0
             static[name] = (np.full(tau_out.shape, np.nan), np.nan)
         else:
-            peak = static_peak_for(model, name, method)
+            peak = peaks[name]
             scale = 1.0 / peak
             static[name] = (static_history_for(model, name, tau_out, method) / peak, peak)
         names.append(name)

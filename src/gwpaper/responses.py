@@ -185,10 +185,12 @@ def response_rows(model: Model, tau, method: str = "modal") -> dict[str, tuple[n
     return rows
 
 
-def static_peak_for(model: Model, name: str, method: str = "modal") -> float:
-    """DAF denominator: the modal static peak, or the exact one for mode acceleration."""
+def static_peaks_for(model: Model, names, method: str = "modal") -> dict[str, float]:
+    """DAF denominators: the modal static peaks, or the exact ones for mode acceleration."""
     _check_method(method)
-    return exact_static_peak(model, name) if method == "mode_acceleration" else static_peak(model, name)
+    if method == "mode_acceleration":
+        return {name: exact_static_peak(model, name) for name in names}
+    return static_peaks(model, names)
 
 
 def static_history_for(model: Model, name: str, tau, method: str = "modal") -> np.ndarray:
@@ -204,8 +206,7 @@ def beam_responses(model: Model, moments: Moments, method: str = "modal") -> dic
     tau = moments.tau
     rows = response_rows(model, tau, method)
     static_names = [r for r in BEAM_RESPONSES if r in rows and r != "a_mid"]
-    peaks = (static_peaks(model, static_names) if method == "modal"
-             else {r: exact_static_peak(model, r) for r in static_names})
+    peaks = static_peaks_for(model, static_names, method)
     out = {}
     for name in BEAM_RESPONSES:
         if name not in rows:

@@ -440,11 +440,6 @@ def _fixed(name: str, loaded: Iterable) -> bool:
     return len(values) <= 1
 
 
-def figures_for(studies: Mapping[str, Mapping[str, Any]]) -> list[FigureSpec]:
-    """The figures whose study is configured (``studies``: study -> cases)."""
-    return [f for f in FIGURES.values() if f.study in studies]
-
-
 def describe_function_figure(name: str, func, out_stem: str | os.PathLike) -> dict:
     """Sidecar JSON for a figure drawn by a function without datasets (Chapter 2): its
     title and caption are the function's docstring (first line, first paragraph)."""

@@ -8,7 +8,6 @@ from pathlib import Path
 from typing import Any, Mapping
 
 import jinja2
-import yaml
 
 from . import content as C
 from .escape import Raw, html_escape, json_for_script, latex_escape, latex_tt
@@ -339,7 +338,3 @@ def render_html(chapters, provenance, env, *, title=C.TITLE, study_labels=None) 
 def render_latex(chapters, provenance, env, *, title=C.TITLE, study_labels=None) -> str:
     ctx = _common(chapters, provenance, env, title, study_labels or {})
     return latex_environment().get_template("gwpaper.tex.j2").render(**ctx)
-
-
-def config_as_text(config: Mapping[str, Any]) -> str:
-    return yaml.safe_dump(dict(config), sort_keys=False, allow_unicode=True, width=90)
