@@ -34,7 +34,9 @@ case validation, the resource estimate, the moments with their error estimate (t
 rerun at twice the step, :mod:`gwpaper.methods.accuracy`), the responses, the static
 peaks and the dataset) against the same baseline, alternating in one process; the
 split of its time (the solve proper, the error estimate's rerun, the rest) comes from
-the same runs without the rerun.
+the same runs without the rerun. The line after it is the floor of the algorithm on this
+machine: the matrix products the solve computes, counted as it runs, at the rate this
+process measures for one product of their size (:func:`product_floor`).
 
 The last lines read
 ``median speedup: X.Xx (min Y.Yx) at max rel error E a.ae-b, VAR c.ce-d``
@@ -244,8 +246,60 @@ def bench_end_to_end(runs: int) -> dict:
             finally:
                 accuracy.refine = refine
     s, b, bare = (statistics.median(x) for x in (t_solve, t_base, t_bare))
+    floor = product_floor(over)
     return {"solve_s": s, "baseline_s": b, "ratio": b / s, "without_estimate_s": bare,
-            "ratio_without_estimate": b / bare}
+            "ratio_without_estimate": b / bare, **floor, "ratio_floor": b / floor["floor_s"]}
+
+
+def product_floor(over: dict) -> dict:
+    """The matrix products one ``gwpaper.solve`` of the case computes, and the time they
+    alone take at this machine's rate for products of the case's size.
+
+    Counted while the solve runs: every step exponential (its Taylor products and
+    squarings, by the plan :mod:`gwpaper.methods.expm` chooses, plus the two products of
+    the fourth-order generator's commutator), and per step of every table the
+    recursion's two products and the noise increment S S^T (n x 2N), per output the
+    projection on the rows. The rate: median of 5 timings of 2000 products W F^T,
+    (n+1) x n by n x n, in this process. A solve of this algorithm cannot be faster
+    than ``floor_s``, whatever its overheads.
+    """
+    import gwpaper
+    from gwpaper.methods import expm, magnus, moments
+
+    case = load_case(over)
+    model = model_from_case(case)
+    n, N, r = model.size, model.N, 5 + 2 * model.N
+    counted = {"exponentials": 0.0, "recursion": 0.0}
+    exp_batch, make_table = magnus.expm_batch, moments.magnus_table
+
+    def counting_expm(X, half=False, tolerance=expm._UNIT_ROUNDOFF):
+        theta = float(np.max(np.sum(np.abs(X), axis=-2)))
+        m, s = expm._taylor_plan(theta, 1 if half else 0, tolerance)
+        k, size = int(np.prod(X.shape[:-2])), X.shape[-1]
+        counted["exponentials"] += k * (expm._ps_plan(m)[1] + s + 2) * 2.0 * size**3
+        return exp_batch(X, half, tolerance)
+
+    def counting_table(frames, tau_out, *args, **kw):
+        table, index = make_table(frames, tau_out, *args, **kw)
+        counted["recursion"] += len(table.h) * 2.0 * n * n * (2 * n + 1 + 2 * N) + len(tau_out) * 2.0 * n * n * r
+        return table, index
+
+    magnus.expm_batch, moments.magnus_table = counting_expm, counting_table
+    try:
+        gwpaper.solve(over)
+    finally:
+        magnus.expm_batch, moments.magnus_table = exp_batch, make_table
+    rng = np.random.default_rng(0)
+    W, FT = rng.standard_normal((n + 1, n)), rng.standard_normal((n, n))
+    out = np.empty_like(W)
+
+    def products():
+        for _ in range(2000):
+            np.matmul(W, FT, out=out)
+    rate = 2000 * 2.0 * (n + 1) * n * n / statistics.median(wall(products) for _ in range(5))
+    flops = counted["exponentials"] + counted["recursion"]
+    return {"exponential_flops": counted["exponentials"], "recursion_flops": counted["recursion"],
+            "flops": flops, "rate_flops_per_s": rate, "floor_s": flops / rate}
 
 
 def table(rows: list[dict]) -> str:
@@ -296,7 +350,11 @@ def main(argv=None) -> int:
         print(f"batched ({b['cases']} speeds on one grid), {b['vehicle']}: {b['per_case_s'] * 1e3:.1f} ms per case")
     print(f"end to end without the error estimate's rerun: {end['without_estimate_s'] * 1e3:.0f} ms "
           f"({end['ratio_without_estimate']:.1f}x the baseline)")
-    line = summary_line(rows)
+    print(f"end to end, its matrix products alone: {end['flops'] / 1e9:.2f} GFlop (exponentials "
+          f"{end['exponential_flops'] / 1e9:.2f}, recursions and projections {end['recursion_flops'] / 1e9:.2f}) at "
+          f"{end['rate_flops_per_s'] / 1e9:.0f} GFlop/s: {end['floor_s'] * 1e3:.0f} ms, "
+          f"{end['ratio_floor']:.1f}x the baseline")
+    line = summary_line(rows) if rows else "no case chosen"
     last = (f"end to end (eight units, 6 modes, f_v 0.12): gwpaper.solve {end['solve_s'] * 1e3:.0f} ms, "
             f"baseline {end['baseline_s']:.2f} s: {end['ratio']:.1f}x")
     if args.json:

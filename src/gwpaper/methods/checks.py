@@ -104,12 +104,17 @@ def assert_psd(P: np.ndarray, tolerance: float) -> None:
 def check_outputs(slots: slice, covs: np.ndarray, count: int, tolerance: float, symmetrize: bool = False) -> None:
     """PSD check of one chunk's outputs (B, c, n, n): all of them for small systems,
     else every PSD_STRIDE-th output time and the last (see PSD_FULL_CHECK_STATES);
-    ``symmetrize``: the outputs are symmetric only to round-off (checked: their mean
-    with the transpose)."""
+    ``symmetrize``: the outputs are symmetric only to round-off (a failure is judged
+    again on their mean with the transpose)."""
     n = covs.shape[-1]
     if n > PSD_FULL_CHECK_STATES:
         index = np.arange(slots.start, slots.stop)
         covs = covs[:, (index % PSD_STRIDE == 0) | (index == count - 1)]
-    if symmetrize:
-        covs = 0.5 * (covs + np.swapaxes(covs, -1, -2))
-    assert_psd(covs.reshape(-1, n, n), tolerance)
+    covs = covs.reshape(-1, n, n)
+    if not symmetrize:
+        assert_psd(covs, tolerance)
+        return
+    try:  # the factorisation reads one triangle: round-off asymmetry cannot change its verdict
+        assert_psd(covs, tolerance)
+    except CovarianceError:  # the verdict's message, on the mean with the transpose
+        assert_psd(0.5 * (covs + np.swapaxes(covs, -1, -2)), tolerance)

@@ -16,9 +16,10 @@ Two integrators share this interface (:func:`solve_moments`):
     (m <- F m + gamma); it is exact for constant A, so the fast, lightly damped high
     modes cost nothing in stability or phase. The noise increment is Simpson's rule on
     t0, t0 + h/2, t0 + h with the step's generator, H = exp(Omega/2), G = q0 L L^T:
-    Qd = h q0/6 (F L L^T F^T + 4 H L L^T H^T + L L^T). The recursion adds it through its
-    factor, P <- F P F^T + S S^T with S = sqrt(h q0/6) [F L, 2 H L, L] (n x 3N), so P
-    stays positive semidefinite by construction and each step is three matrix products.
+    Qd = h q0/6 (F L L^T F^T + 4 H L L^T H^T + L L^T), formed for a chunk of steps at
+    once from its factor, S S^T with S = sqrt(h q0/6) [F L, 2 H L] (n x 2N), plus the
+    constant h q0/6 L L^T on the filter block; the recursion P <- F P F^T + Qd keeps P
+    positive semidefinite by construction, and each step is two matrix products.
 
     *Rooms.* :mod:`gwpaper.methods.magnus` cuts the grid and forms the generators
     (fourth or sixth order by omega_max h), :mod:`gwpaper.methods.expm` computes their
@@ -81,8 +82,8 @@ def _recursion(table: Propagators, out_index: np.ndarray, m0: np.ndarray, P0: np
     """Yield (output slots, means (B, c, n), covariances (B, c, n, n)) chunk by chunk.
 
     m0 (B, n), P0 (B, n, n). The recursion runs in the balanced coordinates
-    Xhat = D^-1 X of the table (D = diag(table.d)) on W = [P | m] (the mean rides along
-    as one more column of the first product), and so are the yielded values: balanced and
+    Xhat = D^-1 X of the table (D = diag(table.d)) on W = [P ; m^T] (the mean rides along
+    as one more row of the first product), and so are the yielded values: balanced and
     not symmetrised (P is symmetric to round-off). They are views, valid until the next
     chunk.
     """
@@ -97,39 +98,32 @@ def _recursion(table: Propagators, out_index: np.ndarray, m0: np.ndarray, P0: np
     P0h = 0.5 * (P0 + np.swapaxes(P0, -1, -2)) / (d[:, :, None] * d[:, None, :])
     yield slice(0, 1), m0h[:, None], P0h[:, None]
     # one model: plain 2-D arrays (numpy's per-call overhead is lower than on stacks).
-    # W = [P | m] (columns): F W = [F P, F m] in one product, then (F P) F^T with F^T a
-    # transposed view (no copies); the noise increment S S^T comes on top
+    # W = [P ; m^T] (rows): W F^T = [P F^T ; (F m)^T] in one product, then F (P F^T); both
+    # products have contiguous operands (F^T is made contiguous once per chunk); the
+    # noise increments Qd of a chunk come from the table in one batch
     lead = (slice(None),) if B > 1 else (0,)
-    W = np.concatenate([P0h, m0h[:, :, None]], axis=-1)[lead]
-    P, m = W[..., :n], W[..., n]
+    W = np.concatenate([P0h, m0h[:, None, :]], axis=-2)[lead]
+    P, m = W[..., :n, :], W[..., n, :]
     T = np.empty_like(W)
-    Tp, Tm = T[..., :n], T[..., n]
-    R = np.empty_like(P)
-    Q = np.empty_like(P)
+    Tp, Tm = T[..., :n, :], T[..., n, :]
     K = max(16, min(batch, CHUNK_FLOATS // (B * n * n)))
     every = (slice(None),) + lead
     wm = np.empty((K,) + m.shape)
     wc = np.empty((K,) + P.shape)
-    matmul, add, swap = np.matmul, np.add, np.swapaxes
+    matmul, add = np.matmul, np.add
     for start in range(0, steps, K):
         stop = min(start + K, steps)
-        F, gamma, S = table.chunk(start, stop)
-        F, gamma = F[every], gamma[every]
-        FT = swap(F, -1, -2)  # views
-        if S is not None:
-            S = S[every]
-            ST = swap(S, -1, -2)
+        F, gamma, Q = table.chunk(start, stop)
+        F, gamma, Q = F[every], gamma[every], (None if Q is None else Q[every])
+        FT = np.ascontiguousarray(np.swapaxes(F, -1, -2))
         flags = is_out[start + 1:stop + 1]
         o = 0
         for j, flag in enumerate(flags.tolist()):
-            matmul(F[j], W, out=T)  # [F P, F m]
+            matmul(W, FT[j], out=T)  # [P F^T ; (F m)^T]
             add(Tm, gamma[j], out=m)
-            if S is None:
-                matmul(Tp, FT[j], out=P)
-            else:
-                matmul(Tp, FT[j], out=R)
-                matmul(S[j], ST[j], out=Q)  # the noise increment Qd = S S^T
-                add(R, Q, out=P)
+            matmul(F[j], Tp, out=P)
+            if Q is not None:
+                add(P, Q[j], out=P)
             if flag:
                 wm[o] = m
                 wc[o] = P
@@ -267,22 +261,22 @@ def _projected(frames, tau_out, rows, approach, max_step, batch, order, toleranc
     table, out_index = magnus_table(frames, tau_out, max_step, order=order, tolerance=tolerance)
     # c X = (c D) Xhat: the balanced moments are projected on the scaled rows; rows that do
     # not change with tau (v, M, S, body accelerations) go through one product per chunk
-    scaled = rows * table.d[:, None, None, :]
-    fixed = np.all(scaled == scaled[:, :1], axis=(0, 1, 3))  # (r,)
-    c0 = np.ascontiguousarray(np.swapaxes(scaled[:, 0, fixed], -1, -2))  # (B, n, r0)
-    moving = scaled[:, :, ~fixed]
+    fixed = np.all(rows == rows[:, :1], axis=(0, 1, 3))  # (r,)
+    d = table.d[:, None, None, :]
+    c0 = np.ascontiguousarray(np.swapaxes(rows[:, 0, fixed] * d[:, 0], -1, -2))  # (B, n, r0)
+    moving = rows[:, :, ~fixed] * d  # (B, k or 1, r1, n)
     mean = np.empty((B, rows.shape[2], k))
     var = np.empty((B, rows.shape[2], k))
     for slots, mo, Po in _recursion(table, out_index, m0, P0, batch):
         check_outputs(slots, Po, k, PSD_TOLERANCE, symmetrize=True)
-        c = scaled[:, slots] if scaled.shape[1] > 1 else scaled  # (B, c, r, n) or (B, 1, r, n)
-        mean[:, :, slots] = np.matmul(c, mo[..., None])[..., 0].swapaxes(1, 2)
         cnt, n = slots.stop - slots.start, Po.shape[-1]
         if c0.shape[-1]:  # (B, c n, n) @ (B, n, r0) -> c_r P: then times c_r, summed over n
+            mean[:, fixed, slots] = np.matmul(mo, c0).swapaxes(1, 2)
             Pc = np.matmul(Po.reshape(B, cnt * n, n), c0).reshape(B, cnt, n, -1)
             var[:, fixed, slots] = np.einsum("bknr,bnr->brk", Pc, c0)
         if moving.shape[2]:
             cm = moving[:, slots] if moving.shape[1] > 1 else moving
+            mean[:, ~fixed, slots] = np.matmul(cm, mo[..., None])[..., 0].swapaxes(1, 2)
             var[:, ~fixed, slots] = np.sum(np.matmul(cm, Po) * cm, axis=-1).swapaxes(1, 2)
     _finite(mean, var)
     d = table.d  # the state at the last output time, scaled back

@@ -105,6 +105,7 @@ class Propagators:
         # the lag model's noise factor B R (R R^T = rho), balanced, on the filter block
         self.R = np.stack([f.R for f in frames])  # (B, N, N)
         self.L_h = (np.stack([f.B for f in frames]) / self.d[:, :, None])[:, self.h_block] @ self.R
+        self.LL_h = self.L_h @ np.swapaxes(self.L_h, -1, -2)  # (B, N, N)
         self.q0 = np.array([f.q0 for f in frames])
         # (``order`` given: the caller's, e.g. one order for all segments of a run)
         self.order = order or max(magnus_order(f.model, float(np.max(self.h, initial=0.0))) for f in frames)
@@ -209,26 +210,28 @@ class Propagators:
         return out
 
     def chunk(self, i0: int, i1: int):
-        """Balanced, step-major Fhat (K, B, n, n), gammahat (K, B, n) and the noise factor.
+        """Balanced, step-major Fhat (K, B, n, n), gammahat (K, B, n) and the noise increment.
 
         The noise increment is Simpson's rule with the step's nodes F, H = exp(Omega/2)
         and I, Qd = w (F L L^T F^T + 4 H L L^T H^T + L L^T), w = h q0 / 6 and L = B R
         the lag model's noise factor (the table holds H B, shared with the exact-lag
-        method, :mod:`gwpaper.methods.exact_lag`). It is returned as its factor
-        S = sqrt(w) [F L, 2 H L, L] (K, B, n, 3N), Qd = S S^T, or None on a smooth
+        method, :mod:`gwpaper.methods.exact_lag`). It is formed from its factor
+        S = sqrt(w) [F L, 2 H L] as S S^T, plus w L L^T, which lives on the filter block
+        (K, B, n, n); so it is positive semidefinite by construction. None on a smooth
         surface.
         """
-        n, N, lay = self.n, self.N, self.layout
+        n, N, lay, hb = self.n, self.N, self.layout, self.h_block
         V = np.ascontiguousarray(np.swapaxes(self.packed(i0, i1), 0, 1))  # (K, B, M)
         K, B = V.shape[:2]
         F = V[..., lay["F"]].reshape(K, B, n, n)
         gamma = V[..., lay["gamma"]] * self.gamma_scale
         if not self.noisy:
             return F, gamma, None
-        root = np.sqrt(self.q0[None, :] * self.h[i0:i1, None] / 6.0)[..., None, None]  # (K, B, 1, 1)
-        S = np.zeros((K, B, n, 3 * N))
-        np.matmul(F[..., self.h_block], self.L_h, out=S[..., :N])  # F L: L lives on the filter rows
-        np.matmul(V[..., lay["HB"]].reshape(K, B, n, N), 2.0 * self.R, out=S[..., N:2 * N])
-        S[..., self.h_block, 2 * N:] = self.L_h
-        S *= root
-        return F, gamma, S
+        w = self.q0[None, :] * self.h[i0:i1, None] / 6.0  # (K, B)
+        S = np.empty((K, B, n, 2 * N))
+        np.matmul(F[..., hb], self.L_h, out=S[..., :N])  # F L: L lives on the filter rows
+        np.matmul(V[..., lay["HB"]].reshape(K, B, n, N), 2.0 * self.R, out=S[..., N:])
+        S *= np.sqrt(w)[..., None, None]
+        Qd = np.matmul(S, np.swapaxes(S, -1, -2))
+        Qd[..., hb, hb] += w[..., None, None] * self.LL_h
+        return F, gamma, Qd
