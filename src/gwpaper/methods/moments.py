@@ -60,7 +60,6 @@ import numpy as np
 from ..model.system import Model
 from .checks import PSD_TOLERANCE, CovarianceError, check_covariance, check_outputs
 from .magnus import Frame, check_batch, event_times, fine_grid, frame
-from .ode import integrate_ode
 from .progress import advance
 from .propagators import CHUNK_FLOATS, INTERPOLATION_TOLERANCE, Propagators
 from .state import Moments, initial_covariance
@@ -179,6 +178,8 @@ def solve_moments(model: Model, tau_out: np.ndarray, approach: str = "smooth", i
         return solve_moments_batch([model], tau_out, approach=approach, max_step=max_step)[0]
     if integrator != "ode":
         raise ValueError(f"unknown integrator {integrator!r}")
+    from .ode import integrate_ode  # the reference only: scipy.integrate is not imported by every job
+
     res = integrate_ode(model, tau_out, model.initial_mean(), initial_covariance(model, approach), rtol=rtol)
     # The Magnus recursion P <- F P F^T + Qd preserves PSD up to round-off; the
     # reference ODE does not (its local errors are only bounded by atol), so its

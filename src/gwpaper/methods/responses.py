@@ -43,7 +43,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.optimize import minimize_scalar
 
 from ..model.beam import influence_line
 from ..model.system import BEAM_RESPONSES, Model
@@ -99,7 +98,7 @@ def _largest(fn, end: float, marks: np.ndarray, spacing: float) -> np.ndarray:
     The columns are smooth between ``marks`` (where a unit reaches a support or the
     response point). A grid of the given spacing plus the marks brackets every local
     maximum of |R| finer than its curvature scale; the PEAK_CANDIDATES largest per
-    column are refined by a bounded scalar search to 1e-12 in tau.
+    column are refined to 1e-12 in tau (:func:`_zoom`).
     """
     tau = np.union1d(np.linspace(0.0, end, int(math.ceil(end / spacing)) + 1),
                      marks[(marks >= 0.0) & (marks <= end)])
@@ -117,14 +116,29 @@ def _largest(fn, end: float, marks: np.ndarray, spacing: float) -> np.ndarray:
         others = idx[np.argsort(mag[idx, r])[::-1][:PEAK_CANDIDATES - 1]]
         # the first grid maximum wins ties (peaks equal by symmetry keep their sign)
         for i, margin in [(first[r], 1.0)] + [(i, 1.0 + 1e-9) for i in others]:
-            lo, hi = tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)]
-            f = lambda t: float(fn(np.array([t]))[0, r])
-            res = minimize_scalar(lambda t: -abs(f(t)), bounds=(lo, hi), method="bounded",
-                                  options={"xatol": 1e-12})
-            value = f(res.x)
+            value = _zoom(fn, r, tau[max(i - 1, 0)], tau[min(i + 1, len(tau) - 1)])
             if abs(value) > abs(best[r]) * margin:
                 best[r] = value
     return best
+
+
+def _zoom(fn, r: int, lo: float, hi: float, xatol: float = 1e-12, points: int = 33) -> float:
+    """Value of largest magnitude of column r of fn on [lo, hi], located to xatol in tau.
+
+    Grids of ``points`` values, each zoomed onto the neighbours of the last one's largest
+    |value| (16 times finer a pass: eight passes from a bracket of 1e-3): the largest of
+    a grid lies within one spacing of the maximum of a |f| that is unimodal on the
+    bracket, smooth or with a kink at it. One evaluation of fn per pass, vectorised in
+    tau (and no scipy.optimize import in every job that takes a static peak).
+    """
+    while True:
+        t = np.linspace(lo, hi, points)
+        v = fn(t)[:, r]
+        j = int(np.argmax(np.abs(v)))
+        spacing = (hi - lo) / (points - 1)
+        if spacing <= xatol:
+            return float(v[j])
+        lo, hi = max(lo, t[j] - spacing), min(hi, t[j] + spacing)
 
 
 def _support_marks(model: Model, points=()) -> np.ndarray:
