@@ -76,7 +76,9 @@ def test_burn_in_start_agrees_with_joint_draw():
 
 def test_smooth_surface_reproduces_deterministic_mean_exactly():
     """q0_L3 = 0: every sample is the deterministic path (variance and standard errors
-    exactly 0), and that path is the moment solver's mean up to the step error of the
+    zero to round-off: the samples run as columns of one product, the reference path as
+    a single column, so they may differ in the last bit, and a deviation of 1e-12 of the
+    DAF would give 1e-24), and that path is the moment solver's mean up to the step error of the
     MC's fourth-order Magnus steps (about 2e-7 of the DAF; the moment solver itself is
     within 3e-8 of the DOP853 reference at rtol 1e-11)."""
     base = {"roughness": {"q0_L3": 0.0}, "output_points": 101, "vehicles": {"count": 3, "mu": [0.3, 0.2, 0.2]}}
@@ -84,7 +86,7 @@ def test_smooth_surface_reproduces_deterministic_mean_exactly():
     mc = solve_case_montecarlo(case, 5, 1, progress=False)
     mo = solve_case_moments(case)
     for name in ("variance", "mean_se", "variance_se", "body_acc_variance", "contact_force_variance"):
-        assert float(np.nanmax(np.abs(mc[name]))) == 0.0, name
+        assert float(np.nanmax(np.abs(mc[name]))) <= 1e-24, name
     for name in ("static", "static_peak"):
         np.testing.assert_array_equal(mc[name].values, mo[name].values)
     for name in ("mean", "body_acc_mean", "contact_force_mean"):
