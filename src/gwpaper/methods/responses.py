@@ -126,7 +126,7 @@ def _zoom(fn, r: int, lo: float, hi: float, xatol: float = 1e-12, points: int = 
     """Value of largest magnitude of column r of fn on [lo, hi], located to xatol in tau.
 
     Grids of ``points`` values, each zoomed onto the neighbours of the last one's largest
-    |value| (16 times finer a pass: eight passes from a bracket of 1e-3): the largest of
+    |value| (each pass 16 times finer, 7 or 8 passes from a grid bracket): the largest of
     a grid lies within one spacing of the maximum of a |f| that is unimodal on the
     bracket, smooth or with a kink at it. One evaluation of fn per pass, vectorised in
     tau (and no scipy.optimize import in every job that takes a static peak).
