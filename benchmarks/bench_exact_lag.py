@@ -62,6 +62,17 @@ def timed(fn, *args, **kw):
     return time.perf_counter() - t, out
 
 
+def alternate(first, second, runs: int):
+    """``gwpaper.solve`` of two cases in ``runs`` rounds, the order flipping every round:
+    the two lists of wall times and the last dataset of each."""
+    times, last = ([], []), [None, None]
+    for r in range(runs):
+        for i in ((0, 1) if r % 2 == 0 else (1, 0)):
+            dt, last[i] = timed(gwpaper.solve, (first, second)[i])
+            times[i].append(dt)
+    return times, last
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--runs", type=int, default=5)
@@ -72,14 +83,7 @@ def main() -> None:
     for f_v in SPEEDS:
         lag_case = {"vehicles": EIGHT, "f_v": f_v}
         ex_case = {**lag_case, "roughness": {"lag": "exact"}}
-        t_lag, t_ex = [], []
-        for r in range(args.runs):
-            order = [(lag_case, t_lag), (ex_case, t_ex)]
-            for case, sink in (order if r % 2 == 0 else order[::-1]):
-                dt, ds = timed(gwpaper.solve, case)
-                sink.append(dt)
-                if case is ex_case:
-                    exact = ds
+        (t_lag, t_ex), (_, exact) = alternate(lag_case, ex_case, args.runs)
         ref = gwpaper.solve({**ex_case, "solver": {"exact_lag_rtol": 1e-7}})
         err = float(np.max(np.abs(peaks(exact) / peaks(ref) - 1.0)))
         # the reference against the independent convolution, each beam response at its peak

@@ -38,7 +38,7 @@ import numpy as np
 import gwpaper
 from gwpaper.model.trains import DEFAULT_SUSPENSION
 
-from bench_exact_lag import EIGHT as EIGHT_UNITS, timed  # the paper's eight units, one timer
+from bench_exact_lag import EIGHT as EIGHT_UNITS, alternate  # the paper's eight units, one timer
 
 EIGHT = {"vehicles": EIGHT_UNITS, "f_v": 0.08, "roughness": {"lag": "exact"}}
 
@@ -74,15 +74,7 @@ def main() -> None:
     ap.add_argument("--json", type=str, default=None)
     args = ap.parse_args()
     train = train_case(args.modes)
-    t_eight, t_train = [], []
-    ds = None
-    for r in range(args.runs):
-        order = [(EIGHT, t_eight), (train, t_train)]
-        for case, sink in (order if r % 2 == 0 else order[::-1]):
-            dt, out = timed(gwpaper.solve, case)
-            sink.append(dt)
-            if case is train:
-                ds = out
+    (t_eight, t_train), (_, ds) = alternate(EIGHT, train, args.runs)
     eight, trn = statistics.median(t_eight), statistics.median(t_train)
     axles = ds.sizes["vehicle"]
     print(f"eight units, exact lags: median {eight:.3f} s of {args.runs}")
