@@ -18,6 +18,11 @@ reference_bridge:
 # underline side by side.
 resonance_tolerance: 0.05
 
+# About how many of a study's cases one job solves in one process: Python's start and the
+# package's imports (about 1 s) would otherwise cost more than most solves. A case's job
+# is fixed by its name (gwpaper.studies.expand.case_jobs).
+cases_per_job: 8
+
 # Every case starts from these values: the paper's Chapter 3, Sec. 3.3.
 defaults:
   beam:

@@ -435,7 +435,7 @@ def test_a_failing_workflow_job_reports_one_line_and_leaves_no_output(tmp_path):
     (work / "bad.yaml").write_text(yaml.safe_dump(cfg))
     run = snakemake(work, "--cores", "1", "results/cases/stiff/fv0.08.nc", configfile=work / "bad.yaml")
     assert run.returncode != 0
-    line = "rule solve_case (study=stiff, case=fv0.08): solver refused: no step tried"
+    line = "rule solve_stiff_0 (study=stiff, case=fv0.08): solver refused: no step tried"
     logs = list((work / "results" / "logs").rglob("*.log"))
     text = "".join(p.read_text() for p in logs)
     assert line in text and "Traceback" not in text, text

@@ -323,3 +323,42 @@ def test_an_id_names_one_item():
     config = {"studies": {"s": {"label": "s", "figures": fig}, "t": {"label": "t", "figures": fig}}}
     with pytest.raises(InputError, match="studies.t.figures.fig-F-x: the id is taken by study s"):
         study_outputs(config, studies.expand_studies(config))
+
+
+# ------------------------------------------------------------------ cases in jobs
+def _study(n):
+    return {"s": studies.expand_study("s", {"grid": [{"key": "f_v", "tag": "fv", "values": [0.01 * (k + 1) for k in range(n)]}]})}
+
+
+def test_case_jobs_hold_every_case_once_in_about_per_job_jobs():
+    import zlib
+
+    from gwpaper.studies.expand import case_jobs
+
+    studies = _study(37)
+    jobs = case_jobs(studies, 8)
+    names = [c.name for j in jobs for c in j.cases]
+    assert sorted(names) == sorted(studies["s"]) and len(names) == 37
+    assert len(jobs) <= 5 and {j.index for j in jobs} <= set(range(5))
+    for j in jobs:  # each case where CRC-32 of its name mod ceil(37 / 8) puts it, in grid order
+        assert all(zlib.crc32(c.name.encode()) % 5 == j.index for c in j.cases)
+        order = [list(studies["s"]).index(c.name) for c in j.cases]
+        assert order == sorted(order) and j.rule == f"solve_s_{j.index}"
+    assert len(case_jobs(studies, 1)) <= 37 and len(case_jobs(studies, 100)) == 1
+
+
+def test_a_case_added_to_a_study_leaves_the_other_jobs_as_they_were():
+    from gwpaper.studies.expand import case_jobs
+
+    before = {j.rule: [c.name for c in j.cases] for j in case_jobs(_study(20), 8)}
+    after = {j.rule: [c.name for c in j.cases] for j in case_jobs(_study(21), 8)}  # still 3 jobs
+    changed = [r for r in after if after[r] != before.get(r)]
+    assert len(changed) == 1 and set(after[changed[0]]) - set(before[changed[0]]) == {"fv0.21"}
+
+
+def test_cases_per_job_below_one_is_refused():
+    from gwpaper.errors import InputError
+    from gwpaper.studies.expand import case_jobs
+
+    with pytest.raises(InputError, match=r"cases_per_job: 0; allowed an integer >= 1"):
+        case_jobs(_study(3), 0)

@@ -38,6 +38,7 @@ FAST = {"figures": {"chapter2": False}, "response_surface": {"enabled": False},
 TINY = {
     **FAST,
     "defaults": {"output_points": 101},
+    "cases_per_job": 1,  # two jobs (one per case: CRC-32 of l0.50_fv0.08 and of l0.50_fv0.12 differ mod 2)
     "studies": {
         "high_speed_two_span": {  # the repository's study (its figures, Table 3.1), two cases
             **_alone(REPO_STUDIES["high_speed_two_span"]),
@@ -108,8 +109,9 @@ def test_tiny_study_builds_datasets_figures_and_table(built):
         assert (work / "results" / "logs" / "cases" / "high_speed_two_span" / f"{case}.log").exists()
     import netCDF4
 
-    with netCDF4.Dataset(nc) as ds:  # the history names the rule and its wildcards
-        assert f"Snakemake rule solve_case (study=high_speed_two_span, case={case}) (gwpaper " in ds.history
+    with netCDF4.Dataset(nc) as ds:  # the history names the rule and the case
+        assert re.search(rf"Snakemake rule solve_high_speed_two_span_[01] \(study=high_speed_two_span, "
+                         rf"case={re.escape(case)}\) \(gwpaper ", ds.history), ds.history
     for fig in FIGS:
         for ext in ("png", "pdf", "json"):
             assert (work / "results" / "figures" / f"{fig}.{ext}").stat().st_size > 0
@@ -147,16 +149,25 @@ def test_second_run_has_nothing_to_do(built):
 
 
 def test_changing_a_study_reruns_only_the_affected_jobs(built, tmp_path):
+    """A case's job is fixed by its name: replacing fv0.12 by fv0.10 reruns the job that held
+    fv0.12 (now fv0.10's), not fv0.08's."""
+    from gwpaper.studies.expand import case_jobs, expand_studies
+
     work, _, _ = built
     changed = json.loads(json.dumps(TINY))
     changed["studies"]["high_speed_two_span"]["grid"][1]["values"] = [0.08, 0.10]
+    before = {j.rule: [c.name for c in j.cases] for j in case_jobs(expand_studies(TINY), 1)}
+    after = {j.rule: [c.name for c in j.cases] for j in case_jobs(expand_studies(changed), 1)}
+    assert before == {"solve_high_speed_two_span_0": ["l0.50_fv0.12"], "solve_high_speed_two_span_1": ["l0.50_fv0.08"]}
+    assert after == {"solve_high_speed_two_span_0": ["l0.50_fv0.10"], "solve_high_speed_two_span_1": ["l0.50_fv0.08"]}
     cfg = write_config(tmp_path / "changed.yaml", changed)
     run = snakemake(work, "--cores", "2", "--dry-run", configfile=cfg)
     assert run.returncode == 0, run.stderr[-2000:]
     out = run.stdout + run.stderr
     counts = job_counts(out)
-    assert counts.get("solve_case") == 1, out[-3000:]  # l0.50_fv0.10 only
-    assert "l0.50_fv0.10" in out and "wildcards: study=high_speed_two_span, case=l0.50_fv0.08" not in out
+    assert {r: n for r, n in counts.items() if r.startswith("solve_")} == {"solve_high_speed_two_span_0": 1}, out[-3000:]
+    solves = [j for j in re.split(r"\n(?=(?:local)?rule )", out) if re.match(r"(?:local)?rule solve_", j)]
+    assert len(solves) == 1 and "l0.50_fv0.10.nc" in solves[0] and "fv0.08" not in solves[0], solves
     assert counts.get("response_figure") == len(FIGS) and counts.get("study_table") == 1
 
 

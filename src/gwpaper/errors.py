@@ -120,30 +120,40 @@ def report(exc: BaseException, what: str, stream=None, log: str | None = None) -
     return status
 
 
-def report_to_log(snakemake) -> None:
+class JobReport:
+    """What a Snakemake script's failure line names (``what``): the rule and its wildcards,
+    or, in a job of several cases, the one being solved."""
+
+    def __init__(self, what: str) -> None:
+        self.what = what
+
+
+def report_to_log(snakemake) -> JobReport:
     """For a Snakemake script: write stdout and stderr to the rule's log, and turn an
     uncaught exception into one line (in the log and on the console) and the exit status;
     an unexpected exception's traceback goes into the rule's log, which the line names.
 
-    Call it first in the script, in place of redirecting to the log by hand.
+    Call it first in the script, in place of redirecting to the log by hand. The returned
+    :class:`JobReport`'s ``what`` may be narrowed as the job goes (the case being solved).
     """
     console = sys.stderr
     log = open(snakemake.log[0], "w", buffering=1)
     sys.stdout = sys.stderr = log
     wildcards = ", ".join(f"{k}={v}" for k, v in dict(snakemake.wildcards.items()).items())
-    what = f"rule {snakemake.rule}" + (f" ({wildcards})" if wildcards else "")
+    job = JobReport(f"rule {snakemake.rule}" + (f" ({wildcards})" if wildcards else ""))
 
     def hook(cls, exc, tb):
         if classify(exc)[0] == 1:
             traceback.print_exception(exc, file=log)
-        status = report(exc, what, log, log=snakemake.log[0])
+        status = report(exc, job.what, log, log=snakemake.log[0])
         if console is not log:
-            report(exc, what, console, log=snakemake.log[0])
+            report(exc, job.what, console, log=snakemake.log[0])
         log.flush()
         console.flush()
         os._exit(status)  # the status is the report's; nothing of the script runs after it
 
     sys.excepthook = hook
+    return job
 
 
 # --------------------------------------------------------------------------- paths

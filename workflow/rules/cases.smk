@@ -1,26 +1,29 @@
 # Chapter 3 and the conference papers: every study of config/config.yaml expanded into
-# named cases (gwpaper.studies.expand), one job per case (gwpaper.studies.cases):
-# case -> results/cases/{study}/{case}.nc, beside it the resolved case as YAML.
-# The case dict reaches the job as a param, so editing one case reruns that case only.
+# named cases (gwpaper.studies.expand), solved a few at a time (gwpaper.studies.cases):
+# case -> results/cases/{study}/{case}.nc, beside it the resolved case as YAML and a log.
+# One job, rule solve_<study>_<k>, solves up to about `cases_per_job` cases of a study in
+# one process (the imports paid once); a case's job is fixed by its name, so editing one
+# case reruns the job that holds it only (gwpaper.studies.expand.case_jobs).
 
+for _job in CASE_JOBS:
 
-rule solve_case:
-    input:
-        unpack(case_fit_input),
-    output:
-        nc="results/cases/{study}/{case}.nc",
-        case="results/cases/{study}/{case}.yaml",
-    params:
-        case=case_params,
-        meta=case_meta,
-    wildcard_constraints:
-        study=STUDY_PATTERN,
-        case=CASE_PATTERN,
-    log:
-        "results/logs/cases/{study}/{case}.log",
-    benchmark:
-        "results/logs/cases/{study}/{case}.benchmark.tsv"
-    conda:
-        "../envs/gwpaper.yaml"
-    script:
-        "../scripts/solve_case.py"
+    rule:
+        name:
+            _job.rule
+        input:
+            fits=case_job_fits(_job),
+        output:
+            nc=[case_file(_job.study, c.name) for c in _job.cases],
+            case=[case_file(_job.study, c.name)[: -len(".nc")] + ".yaml" for c in _job.cases],
+        params:
+            cases=[c.case for c in _job.cases],
+            meta=[case_meta(c) for c in _job.cases],
+        log:
+            job=f"results/logs/cases/{_job.study}/jobs/{_job.index}.log",
+            cases=[f"results/logs/cases/{_job.study}/{c.name}.log" for c in _job.cases],
+        benchmark:
+            f"results/logs/cases/{_job.study}/jobs/{_job.index}.benchmark.tsv"
+        conda:
+            "../envs/gwpaper.yaml"
+        script:
+            "../scripts/solve_cases.py"

@@ -72,27 +72,18 @@ def all_case_files():
     return [case_file(s, c) for s, cases in STUDIES.items() for c in cases]
 
 
-def _case(wildcards):
-    try:
-        return STUDIES[wildcards.study][wildcards.case]
-    except KeyError:
-        raise WorkflowError(f"no case {wildcards.case!r} in study {wildcards.study!r}") from None
+#: the cases in jobs (rules solve_<study>_<k>, cases.smk): a study's cases a few per process
+CASE_JOBS = gw_studies.case_jobs(STUDIES, config["cases_per_job"])
 
 
-def case_params(wildcards):
-    """The case dict the job solves: one job per case, rerun when only it changes."""
-    return _case(wildcards).case
-
-
-def case_meta(wildcards):
-    c = _case(wildcards)
+def case_meta(c):
+    """What a case's dataset records of it besides its case dict."""
     return {"study": c.study, "case": c.name, "coords": dict(c.coords)}
 
 
-def case_fit_input(wildcards):
-    """The roughness fit a case takes its roughness from (fit -> solve), if any."""
-    fit = _case(wildcards).fit
-    return {"fit": f"results/roughness/{fit}.json"} if fit else {}
+def case_job_fits(job):
+    """The roughness fits the job's cases take their roughness from (fit -> solve)."""
+    return sorted({f"results/roughness/{c.fit}.json" for c in job.cases if c.fit})
 
 
 # ------------------------------------------------------------------ figures and tables

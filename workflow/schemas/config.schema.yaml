@@ -16,6 +16,15 @@ properties:
     properties:
       span_m: {type: number, exclusiveMinimum: 0, default: 20.0}
       f1_hz: {type: number, exclusiveMinimum: 0, default: 7.0}
+  cases_per_job:
+    description: >
+      about how many of a study's cases one workflow job solves in one process (Python's
+      start and the package's imports are paid once per job); a case's job is fixed by its
+      name, so an edit reruns the job of the cases it touches
+    type: integer
+    minimum: 1
+    maximum: 1000
+    default: 8
   resonance_tolerance:
     description: relative distance of f_a from f_1 or f_2 that flags a resonant cell
     type: number

@@ -31,6 +31,7 @@ import copy
 import itertools
 import math
 import re
+import zlib
 from dataclasses import dataclass, field
 from typing import Any, Iterable, Mapping
 
@@ -221,6 +222,42 @@ def select(cases: Mapping[str, Case] | Iterable[Case],
     """Cases whose coordinates match ``where`` (a value or a list of allowed values)."""
     items = cases.values() if isinstance(cases, Mapping) else cases
     return [c for c in items if coords_match(c.coords, where)]
+
+
+@dataclass(frozen=True)
+class CaseJob:
+    """Cases of one study that one workflow job solves in one process."""
+
+    study: str
+    index: int
+    cases: tuple
+
+    @property
+    def rule(self) -> str:
+        """The job's rule name: ``solve_<study>_<index>``."""
+        return f"solve_{self.study}_{self.index}"
+
+
+def case_jobs(studies: Mapping[str, Mapping[str, Case]], per_job: int) -> list[CaseJob]:
+    """Every study's cases grouped into jobs of about ``per_job`` cases.
+
+    One process solves a job's cases in turn, so Python's start and the package's imports
+    (about 1 s, more than most solves) are paid once per job, not once per case. The
+    study gets ceil(n / per_job) jobs and a case joins job CRC-32(name) mod that count:
+    fixed by the case's name, so a case added to a study reruns only the job it joins
+    (while the count stays the same) and editing a case reruns its job alone. Jobs no
+    case falls into are left out; cases keep their grid order within a job.
+    """
+    if int(per_job) < 1:
+        raise InputError(f"cases_per_job: {per_job!r}; allowed an integer >= 1")
+    jobs = []
+    for study, cases in studies.items():
+        count = math.ceil(len(cases) / int(per_job))
+        bins: dict[int, list[Case]] = {}
+        for case in cases.values():
+            bins.setdefault(zlib.crc32(case.name.encode("utf-8")) % count, []).append(case)
+        jobs += [CaseJob(study, k, tuple(bins[k])) for k in sorted(bins)]
+    return jobs
 
 
 # ------------------------------------------------------------------ roughness fits

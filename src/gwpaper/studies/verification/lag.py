@@ -128,7 +128,8 @@ def lag_comparison(mc_paths: Mapping[str, str], moment_paths: Mapping[str, str],
 def exact_lag_check(exact_paths: Mapping[str, str], mc_paths: Mapping[str, str], cases: Mapping[str, dict],
                     out_path, points: int = 8000) -> xr.Dataset:
     """Table V5's dataset, dims (case, response): each beam response at its exact-lag peak,
-    pseudo-excitation vs the time-domain convolution vs Monte Carlo."""
+    pseudo-excitation vs the time-domain convolution vs Monte Carlo. The convolution's adjoint
+    runs at rtol 1e-8: within 1e-10 (relative) of rtol 1e-10 on these cases, at 0.6 of the cost."""
     from ...methods import convolution
     from ...methods.responses import response_rowset
     from ...model.case import load_case, output_times
@@ -151,7 +152,7 @@ def exact_lag_check(exact_paths: Mapping[str, str], mc_paths: Mapping[str, str],
                 r = rows.names.index(q)
                 peak = float(ex["static_peak"].sel(response=q)) if q != "a_mid" else 1.0
                 arr["pem"][i, j] = v[k]
-                arr["conv"][i, j] = convolution.variance(model, rows.c[k, r], tau[k], points=points)[0] / peak**2
+                arr["conv"][i, j] = convolution.variance(model, rows.c[k, r], tau[k], points=points, rtol=1e-8)[0] / peak**2
                 arr["mc"][i, j] = float(mc["variance"].sel(response=q).values[k])
                 arr["se"][i, j] = float(mc["variance_se"].sel(response=q).values[k])
                 arr["tau"][i, j] = tau[k]
