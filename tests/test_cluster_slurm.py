@@ -318,8 +318,13 @@ def test_every_dataset_equals_the_local_run(runs):
 
 
 def _profile_resources(rule: str) -> dict:
+    """The profile's resources of a rule; a job of cases (solve_<study>_<k>) sets its own memory."""
     profile = yaml.safe_load(PROFILE.read_text())
-    return {**profile["default-resources"], **profile.get("set-resources", {}).get(rule, {})}
+    res = {**profile["default-resources"], **profile.get("set-resources", {}).get(rule, {})}
+    if rule.startswith("solve_"):
+        cases = (PROFILE.parents[2] / "rules" / "cases.smk").read_text()
+        res["mem_mb"] = int(re.search(r"mem_mb=(\d+)", cases).group(1))
+    return res
 
 
 def test_every_job_was_a_slurm_job_with_the_profiles_resources(runs, cluster):
@@ -327,7 +332,7 @@ def test_every_job_was_a_slurm_job_with_the_profiles_resources(runs, cluster):
     total = job_counts(out)  # the plan: rule -> jobs
     submitted = re.findall(r"Job \d+ has been submitted with SLURM jobid (\d+) \(log: (\S+)\)\.",
                            out)
-    assert sum(total.values()) == 12 and len(submitted) == 12, (total, submitted)
+    assert sum(total.values()) == 9 and len(submitted) == 9, (total, submitted)  # the 4 cases in one job
     # squeue still knows finished jobs (MinJobAge): state, Snakemake's comment, the
     # memory and time limit sbatch was given
     lines = cluster.query("squeue", "-h", "--states=all", "-j", ",".join(j for j, _ in submitted),

@@ -23,6 +23,10 @@ for _job in CASE_JOBS:
             cases=[f"results/logs/cases/{_job.study}/{c.name}.log" for c in _job.cases],
         benchmark:
             f"results/logs/cases/{_job.study}/jobs/{_job.index}.benchmark.tsv"
+        resources:
+            # a cluster job's memory (workflow/profiles/slurm): 2 x (peak + 180 MB), the peak of
+            # a job of cases 462 MB (axle_count_exact_converged: eight units, exact lags)
+            mem_mb=1300,
         conda:
             "../envs/gwpaper.yaml"
         script:

@@ -1,4 +1,4 @@
-"""One case solved as one job: a workflow job (rule ``solve_case``) or ``gwpaper solve``.
+"""One case solved: in a workflow job (rules ``solve_<study>_<k>``, a few cases each) or by ``gwpaper solve``.
 
 The case dict of :class:`gwpaper.studies.expand.Case` is resolved (a ``{fit: NAME}``
 roughness replaced by the fit's parameters), validated and solved; the dataset records

@@ -20,17 +20,17 @@ slurm-logdir: results/logs/slurm
 
 # Resources, from the benchmark logs of a full build on the two-core development machine
 # (results/logs/**/*.benchmark.tsv; rules that write none were benchmarked the same way
-# once). Peak RSS of a rule's own process: 96-305 MB; wall time: 1-24 s (a design chunk, 20
+# once). Peak RSS of a rule's own process: 96-462 MB; wall time: 1-24 s (a design chunk, 20
 # speeds of units in 4 jobs, up to 63 s on a loaded machine: 13-15 s of CPU). A SLURM job
 # also holds two Snakemake processes (the job step and the job itself), measured at
 # about 180 MB more; memory = 2 x (peak + 180 MB), rounded up to 100 MB. Runtime is in
-# minutes: 10 is more than 25 x the slowest job (verification_fryba, 24 s), room for
+# minutes: 10 is more than 24 x the slowest job (a job of cases, the viaduct's units: 25 s), room for
 # slower nodes and larger studies. Every rule runs one thread (the Snakefile pins BLAS
 # to one), so each job asks for one CPU (sbatch --cpus-per-task from threads).
 default-resources:
   # slurm_account: "abc123"
   # slurm_partition: "short"
-  mem_mb: 800        # every other rule peaks at <= 214 MB (solve_case: 211 MB, eight units)
+  mem_mb: 800        # every other rule peaks at <= 214 MB (the jobs of cases, solve_<study>_<k>, set their own: 1300)
   runtime: 10
 set-resources:
   verification_montecarlo:
