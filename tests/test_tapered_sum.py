@@ -84,3 +84,57 @@ def test_the_tapered_spectrum_of_a_band_limited_spectrum_is_its_integral(spectru
     taper = 1.0 - tapered_sum._smooth_step((u - T.width) / (tapered_sum.TAPER * T.width))
     ref = np.cos(np.multiply.outer(omega, u)) @ (w * model.roughness.covariance(u) * taper) / np.pi
     assert np.max(np.abs(got - ref)) < 1e-10 * np.max(np.abs(ref))
+
+
+# ------------------------------------------------------------------ an analytic spectrum's band rule
+def _spectrum_model(spectrum, **case):
+    return model_from_case(load_case({**case, "roughness": {"spectrum": spectrum, "span_m": 20.0, "lag": "exact"}}))
+
+
+@pytest.mark.parametrize("spectrum", ["fra:6", "iso:C", "german:high"])
+def test_the_band_rule_integrates_the_spectrum_against_every_kernel_of_the_window(spectrum):
+    """int S_h cos(u omega) d omega over the band = R_h(u) / 2 for |u| <= W: the band rule against
+    the roughness model's own covariance (composite 16-point Gauss-Legendre on 1/20-decade
+    panels, roughness.models), at lags across the window; beyond it the rule is not held to it."""
+    rough = _spectrum_model(spectrum).roughness
+    width = 3.5
+    omega, w, error = tapered_sum.band_rule(rough, width)
+    assert error < 1e-10
+    u = np.linspace(0.0, width, 36)
+    got = 2.0 * (np.cos(np.outer(u, omega)) @ (w * rough.spectrum(omega)))
+    ref = rough.covariance(u)
+    assert np.max(np.abs(got - ref)) < 1e-9 * ref[0], np.max(np.abs(got - ref)) / ref[0]
+
+
+def test_the_band_rule_needs_its_points():
+    """A panel's points are the fewest that hold the kernel's error to the target: two fewer
+    and the kernel at the window's edge is missed by over ten times it."""
+    k = np.pi * tapered_sum.BAND_PANEL_CYCLES  # the widest panel's half-width times W
+    n = tapered_sum._kernel_points(round(k, 6), tapered_sum.BAND_TARGET)
+    assert tapered_sum.kernel_error(n, k) <= tapered_sum.BAND_TARGET
+    assert tapered_sum.kernel_error(n - 2, k) > 10 * tapered_sum.BAND_TARGET
+
+
+@pytest.mark.parametrize("spectrum, case, tracking", [
+    ("fra:6", {"beam": {"modes": 4}, "vehicles": {"count": 2, "length": 0.5}, "f_v": 0.08}, "all"),
+    ("german:low", {"vehicles": {"count": 8, "length": 0.5, "mu": 0.05, "eta": 0.025, "f_k1": 0.025,
+                                 "f_k2": 0.10, "f_c": 0.005}, "f_v": 0.08}, "all"),
+    ("iso:C", {"beam": {"modes": 3}, "vehicles": {"count": 2, "length": 0.5}, "f_v": 0.12}, "on_beam"),
+])
+def test_the_band_rule_equals_the_tapered_trapezoid(spectrum, case, tracking):
+    """Units starting at rest on an analytic spectrum: the band rule (Gauss-Legendre on the band)
+    against the tapered trapezoid, exact by Poisson's formula (the same spectrum declared not
+    analytic takes that path), in fewer frequencies."""
+    model = _spectrum_model(spectrum, **case)
+    trapezoid = dataclasses.replace(model, roughness=dataclasses.replace(model.roughness, analytic=False))
+    c = load_case({**case, "roughness": {"spectrum": spectrum, "span_m": 20.0, "lag": "exact"}})
+    tau = output_times(c)[::4]
+    if tracking == "all":
+        rows = response_rowset(model, tau, "modal").c
+        band = solve_exact_lag(model, tau, rows, "smooth", tolerance=1e-7)
+        ref = solve_exact_lag(trapezoid, tau, rows, "smooth", tolerance=1e-7)
+    else:
+        band = solve_on_beam(model, tau, approach="smooth", tolerance=1e-7)[1]
+        ref = solve_on_beam(trapezoid, tau, approach="smooth", tolerance=1e-7)[1]
+    assert _relative(band.variance, ref.variance) < 1e-7
+    assert band.error < 1e-10 and band.frequencies < ref.frequencies

@@ -33,9 +33,21 @@ that is 1 on the window and falls smoothly to 0 over TAPER W beyond each end has
 integral against alpha and a fast-decaying transform, and its cross-correlation with alpha
 lies within |u| <= (1 + TAPER) W < L, so the same trapezoid is exact for it; the
 feedthrough's part sum_j e_j kappa_g^(a)(x_j) is in closed form.
+
+A standard's spectrum (FRA, ISO 8608, German: analytic inside its band) under units that
+start at rest needs no taper at all: VAR = int over the band of S_h |alpha^|^2 d omega
+exactly, S_h analytic there and |alpha^(omega)|^2 entire of exponential type W (alpha lives
+on a window of width W), so composite Gauss-Legendre on the band converges spectrally
+(:func:`band_rule`): panels growing by BAND_RATIO from the band's low end (where S_h is
+steepest) up to BAND_PANEL_CYCLES periods of cos(W omega), each with the fewest points
+that integrate every cos(u omega), |u| <= W, over the panel, and S_h itself (against
+twice the points), to BAND_TARGET. That is about 1/pi points per unit of omega W where
+the trapezoid's period needs 2.625 / (2 pi): 0.76 of the columns, and no tapered spectrum
+to compute. The largest of those panel errors is the sum's error estimate.
 """
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
@@ -64,6 +76,78 @@ ONE_PASS = 3.0
 #: a band-limited spectrum's tapered spectrum is negligible beyond its band by this many
 #: radians of the taper's fall (|T^| < 1e-14 of its peak there)
 SPILL_RADIANS = 60.0
+
+
+#: the Gauss-Legendre band rule (module docstring): panel growth from the band's low end, the
+#: widest panel in periods of cos(W omega), the error each panel is held to
+BAND_RATIO = 4.0
+BAND_PANEL_CYCLES = 24.0
+BAND_TARGET = 1e-11
+
+
+@functools.lru_cache(maxsize=None)
+def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
+    return np.polynomial.legendre.leggauss(n)
+
+
+def kernel_error(n: int, k: float) -> float:
+    """max over 0 <= k' <= k of |GL_n(cos k' x) - 2 sin(k')/k'| / 2 on [-1, 1]: the n-point
+    rule's relative error on the kernel cos(u omega) of a panel of half-width k / |u|."""
+    x, w = _legendre(n)
+    ks = np.linspace(0.0, k, 64 + int(8 * k))
+    return float(np.max(np.abs(np.cos(np.outer(ks, x)) @ w - 2.0 * np.sinc(ks / math.pi))) / 2.0)
+
+
+@functools.lru_cache(maxsize=None)
+def _kernel_points(k: float, target: float) -> int:
+    n = max(4, int(0.5 * k))
+    while kernel_error(n, k) > target:
+        n += 1
+    return n
+
+
+def _density_points(S, a: float, b: float, target: float) -> tuple[int, float]:
+    """The fewest points (even, >= 4) whose rule on [a, b] integrates S within ``target`` of
+    the rule of twice as many points, and that relative difference."""
+    mid, half = 0.5 * (a + b), 0.5 * (b - a)
+
+    def rule(n):
+        x, w = _legendre(n)
+        return half * float(w @ S(mid + half * x))
+
+    n = 4
+    while True:
+        ref = rule(2 * n)
+        diff = abs(rule(n) - ref) / max(abs(ref), 1e-300)
+        if diff <= target or n >= 256:
+            return n, diff
+        n += 2
+
+
+def band_rule(rough, width: float) -> tuple[np.ndarray, np.ndarray, float]:
+    """Nodes and weights of composite Gauss-Legendre on the band of an analytic spectrum
+    for a window of ``width`` (module docstring), and the rule's error estimate."""
+    lo, hi = rough.band
+    cap = 2.0 * math.pi * BAND_PANEL_CYCLES / width
+    edges = [lo]
+    while edges[-1] < hi:
+        step = edges[-1] * (BAND_RATIO - 1.0)
+        if step >= cap:  # equal panels of at most the cap to the top of the band
+            m = math.ceil((hi - edges[-1]) / cap)
+            edges += list(np.linspace(edges[-1], hi, m + 1)[1:])
+            break
+        edges.append(min(edges[-1] + step, hi))
+    nodes, weights, error = [], [], 0.0
+    for a, b in zip(edges[:-1], edges[1:]):
+        half = 0.5 * (b - a)
+        k = round(half * width, 6)
+        n_s, err_s = _density_points(rough.spectrum, a, b, BAND_TARGET)
+        n = max(_kernel_points(k, BAND_TARGET), n_s)
+        x, w = _legendre(n)
+        nodes.append(0.5 * (a + b) + half * x)
+        weights.append(half * w)
+        error = max(error, kernel_error(n, k), err_s)
+    return np.concatenate(nodes), np.concatenate(weights), error
 
 
 def _smooth_step(t: np.ndarray) -> np.ndarray:
@@ -184,6 +268,8 @@ def tapered_sum(model: Model, pseudo, rows_for, index_for, n_rows: int, toleranc
     tau = pseudo.tau
     k = len(tau)
     width = window[1] - window[0]
+    if model.roughness.kind == "spectrum" and model.roughness.analytic and approach == "smooth":
+        return _band_sum(model, pseudo, rows_for, index_for, n_rows, width, tracking)
     spacing = 2.0 * math.pi / (PERIOD * width)
     weight_of = TaperedSpectrum(model, width)
     omega_sys = model.fastest_rate
@@ -234,6 +320,24 @@ def tapered_sum(model: Model, pseudo, rows_for, index_for, n_rows: int, toleranc
         bands.next()
     variance = np.where(acc.tracked, np.maximum(var, 0.0), np.nan)
     return FrequencySum(acc.mean, variance, change + tail, tail, columns, bands.hi, spacing)
+
+
+def _band_sum(model: Model, pseudo, rows_for, index_for, n_rows: int, width: float, tracking: str) -> FrequencySum:
+    """The sum over an analytic spectrum's band by :func:`band_rule`, units starting at rest: one
+    pass, the feedthrough exact as in the tapered sum."""
+    omega, w, error = band_rule(model.roughness, width)
+    acc = _Accumulator(len(pseudo.tau), n_rows, 0)
+    Q, Oinv = _lag_covariance(model, width if tracking == "on_beam" else math.inf)
+    consume = _consumer(model, acc, index_for, True, 0, omega, 1.0, w * model.roughness.spectrum(omega), len(omega),
+                        Q, Oinv, None, None, pseudo.tau)
+    pseudo.run(omega, rows_for, consume, amplitude=np.ones(len(omega)), arrive=None, mean=True)
+    var = acc.feed + acc.below
+    if not np.all(np.isfinite(var[acc.tracked])):
+        raise NonFiniteSum("the exact-lag variances are not finite: a frequency's pseudo-state diverged; lower "
+                           "solver.max_step or check for an extremely stiff unit")
+    variance = np.where(acc.tracked, np.maximum(var, 0.0), np.nan)
+    return FrequencySum(acc.mean, variance, error, 0.0, len(omega), float(model.roughness.band[1]),
+                        float(np.max(np.diff(omega))))
 
 
 class _Bands:

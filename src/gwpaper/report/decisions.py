@@ -271,7 +271,8 @@ def exact_lag_text(config: Mapping[str, Any]) -> str:
     """Exact lags by pseudo-excitation (gwpaper.methods.exact_lag, the tapered sum for any other
     roughness model): the constants of the installed solver, the tolerance of the configuration."""
     k = module_constants("methods/exact_lag.py")
-    taper = module_constants("methods/tapered_sum.py")["TAPER"]
+    ts = module_constants("methods/tapered_sum.py")
+    taper = ts["TAPER"]
     rtol = F.default(config, "solver.exact_lag_rtol")
     return (
         "Case key roughness.lag: exact. One profile $h(x)$ ($x/L$) with $(\\Delta_c/L) h' + h = W$, "
@@ -288,7 +289,11 @@ def exact_lag_text(config: Mapping[str, Any]) -> str:
         f"spacing $2 \\pi/P$, $P$ = {k['PERIOD_MARGIN']:g} $W$, is then exact up to the periodic images of the "
         "kernel $\\exp(-|u|/(\\Delta_c/L))$, which two columns at the imaginary frequencies "
         "$\\pm i/(\\Delta_c/L)$ remove exactly (any other roughness model: its kernel tapered to zero over "
-        f"{taper:g} $W$ beyond the window, methods.tapered_sum); the direct feedthrough "
+        f"{taper:g} $W$ beyond the window, methods.tapered_sum; a standard's spectrum, analytic on its band, "
+        "under units starting at rest: no taper, composite Gauss-Legendre on the band, panels growing by "
+        f"{ts['BAND_RATIO']:g} from its low end up to {ts['BAND_PANEL_CYCLES']:g} periods of $\\cos(W \\omega)$, each "
+        "with the fewest points that integrate every $\\cos(u \\omega)$, $|u| \\le W$, and the spectrum to "
+        f"{F.sci(ts['BAND_TARGET'])}); the direct feedthrough "
         "of $h$ into the accelerations and contact forces is summed in closed form. The sum starts at "
         f"{k['CUTOFF_FACTOR']:g} times the fastest system frequency and is extended by bands of "
         f"{k['BAND_FACTOR']:g} times that frequency until a band changes every peak variance by less than "

@@ -68,7 +68,8 @@ class RoughnessModel:
     """A roughness model (module docstring): a filter (A, b, c, q0_L3) or a spectrum on a band.
 
     Compared by identity (its fields are arrays). ``density``: S_h(omega) of a spectrum
-    inside its band (omega > 0), None for a filter.
+    inside its band (omega > 0), None for a filter; ``analytic``: the density is analytic
+    inside the band (a standard's formula, not a measured profile's interpolated PSD).
     """
 
     kind: str
@@ -79,6 +80,7 @@ class RoughnessModel:
     band: tuple[float, float] | None = None
     name: str = ""
     density: Callable | None = field(default=None, repr=False)
+    analytic: bool = False
 
     # -- structure ------------------------------------------------------------------
     @property
@@ -261,7 +263,8 @@ def spectrum_model(name: str, span_m: float) -> RoughnessModel:
         return np.asarray(psd(np.asarray(omega) / (2.0 * math.pi * L)), dtype=float) / (2.0 * math.pi * L**3)
 
     return RoughnessModel("spectrum", math.nan, np.zeros((0, 0)), np.zeros(0), np.zeros(0), band=band,
-                          name=f"{target.name} (L = {L:g} m)", density=density)
+                          name=f"{target.name} (L = {L:g} m)", density=density,
+                          analytic=not str(name).startswith("profile:"))
 
 
 # ----------------------------------------------------------------------------- validation
