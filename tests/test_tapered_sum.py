@@ -99,11 +99,11 @@ def test_the_band_rule_integrates_the_spectrum_against_every_kernel_of_the_windo
     rough = _spectrum_model(spectrum).roughness
     width = 3.5
     omega, w, error = tapered_sum.band_rule(rough, width)
-    assert error < 1e-10
+    assert error <= tapered_sum.BAND_TARGET
     u = np.linspace(0.0, width, 36)
     got = 2.0 * (np.cos(np.outer(u, omega)) @ (w * rough.spectrum(omega)))
     ref = rough.covariance(u)
-    assert np.max(np.abs(got - ref)) < 1e-9 * ref[0], np.max(np.abs(got - ref)) / ref[0]
+    assert np.max(np.abs(got - ref)) < 10 * tapered_sum.BAND_TARGET * ref[0], np.max(np.abs(got - ref)) / ref[0]
 
 
 def test_the_band_rule_needs_its_points():
@@ -137,4 +137,4 @@ def test_the_band_rule_equals_the_tapered_trapezoid(spectrum, case, tracking):
         band = solve_on_beam(model, tau, approach="smooth", tolerance=1e-7)[1]
         ref = solve_on_beam(trapezoid, tau, approach="smooth", tolerance=1e-7)[1]
     assert _relative(band.variance, ref.variance) < 1e-7
-    assert band.error < 1e-10 and band.frequencies < ref.frequencies
+    assert band.error <= tapered_sum.BAND_TARGET and band.frequencies < ref.frequencies

@@ -219,7 +219,7 @@ class PseudoExcitation:
         self._rows: dict[int, np.ndarray] = {}
 
     def run(self, omega, rows_for, consume, shift=0.0, amplitude=1.0, arrive=None, mean: bool = False,
-            chunk: int = 128) -> None:
+            chunk: int = 32) -> None:
         """Solve the columns ``omega`` (profiles amplitude e^{i omega (x - shift)}, per column).
 
         ``rows_for(segment, ks)`` gives the response rows (c, R, size of the segment's model)
@@ -230,7 +230,9 @@ class PseudoExcitation:
         mean (offsets d not included; else E = None). ``arrive(segment, units, phase, omega)``
         gives the pseudo-states (z, u, z', u' blocks, (4 n, K)) of units as they start being
         tracked (default: at rest). Every unit starts being tracked in static equilibrium
-        (the mean).
+        (the mean). ``chunk``: steps (and outputs) handled together; 32 keeps the chunk's
+        arrays small enough that the allocator reuses them (128 cost a quarter more on the
+        paper's eight units, most of it page faults: benchmarks/bench_roughness.py).
         """
         drive = _Drive.of(self.model, self.grid, omega, shift, amplitude)
         prev = None  # the unbalanced state of the previous segment: (units, x blocks, m blocks)
@@ -301,6 +303,10 @@ class PseudoExcitation:
         cache: dict[int, tuple] = {}
         buf = np.empty((chunk, nx, 2 * drive.K))
         mbuf = np.empty((chunk, nx))
+        # the chunk's inputs, allocated once: a fresh (chunk, nx, 2K) array per chunk costs page
+        # faults comparable to its products
+        U = np.empty((chunk, nx, 2 * drive.K))
+        U_mid = np.empty((chunk, nx, 2 * drive.K))
         for s0 in range(seg.i0, seg.i1, chunk):
             s1 = min(s0 + chunk, seg.i1)
             c = s1 - s0
@@ -310,16 +316,23 @@ class PseudoExcitation:
             Fxx = np.ascontiguousarray(F[:, :nx, :nx])
             HBx = V[:, lay["HB"]].reshape(c, n, N)[:, :nx]
             keys = np.round((self.grid[s0 + 1:s1 + 1] - self.grid[s0:s1]) * 1e13).astype(np.int64)
-            U = np.empty((c, nx, 2 * drive.K))
-            for key in np.unique(keys):
-                sel = np.flatnonzero(keys == key)
+            distinct = np.unique(keys)
+            for key in distinct:
                 if key not in cache:
                     w0, w1, rot = drive.weights[key]
                     cache[key] = (np.ascontiguousarray((Yh + w0 * BW).view(np.float64)),
                                   np.ascontiguousarray((w1 * W).view(np.float64)), rot)
-                u0, u1, _ = cache[key]
-                U[sel] = F[sel][:, :nx, hb] @ u0  # F_xh (Y_h + h w0 B W), node 0
-                U[sel] += HBx[sel] @ u1  # (H B)_x, the midpoint; B has no x rows
+            if len(distinct) == 1:  # one step length in the chunk: the products in place
+                u0, u1, _ = cache[distinct[0]]
+                np.matmul(F[:, :nx, hb], u0, out=U[:c])  # F_xh (Y_h + h w0 B W), node 0
+                np.matmul(HBx, u1, out=U_mid[:c])  # (H B)_x, the midpoint; B has no x rows
+                U[:c] += U_mid[:c]
+            else:
+                for key in distinct:
+                    sel = np.flatnonzero(keys == key)
+                    u0, u1, _ = cache[key]
+                    U[sel] = F[sel][:, :nx, hb] @ u0
+                    U[sel] += HBx[sel] @ u1
             gamma = (V[:, lay["gamma"]] * seg.table.gamma_scale[0])[:, :nx] if record else None
             outs = []
             for j in range(c):

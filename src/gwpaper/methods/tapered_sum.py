@@ -80,8 +80,8 @@ SPILL_RADIANS = 60.0
 
 #: the Gauss-Legendre band rule (module docstring): panel growth from the band's low end, the
 #: widest panel in periods of cos(W omega), the error each panel is held to
-BAND_RATIO = 4.0
-BAND_PANEL_CYCLES = 24.0
+BAND_RATIO = 8.0
+BAND_PANEL_CYCLES = 40.0
 BAND_TARGET = 1e-11
 
 
@@ -90,6 +90,7 @@ def _legendre(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.polynomial.legendre.leggauss(n)
 
 
+@functools.lru_cache(maxsize=None)
 def kernel_error(n: int, k: float) -> float:
     """max over 0 <= k' <= k of |GL_n(cos k' x) - 2 sin(k')/k'| / 2 on [-1, 1]: the n-point
     rule's relative error on the kernel cos(u omega) of a panel of half-width k / |u|."""
@@ -126,7 +127,8 @@ def _density_points(S, a: float, b: float, target: float) -> tuple[int, float]:
 
 def band_rule(rough, width: float) -> tuple[np.ndarray, np.ndarray, float]:
     """Nodes and weights of composite Gauss-Legendre on the band of an analytic spectrum
-    for a window of ``width`` (module docstring), and the rule's error estimate."""
+    for a window of ``width`` (module docstring), and the rule's error estimate. Cached: a
+    roughness model is compared by identity, and the solve's rerun asks for the same rule."""
     lo, hi = rough.band
     cap = 2.0 * math.pi * BAND_PANEL_CYCLES / width
     edges = [lo]
@@ -140,7 +142,7 @@ def band_rule(rough, width: float) -> tuple[np.ndarray, np.ndarray, float]:
     nodes, weights, error = [], [], 0.0
     for a, b in zip(edges[:-1], edges[1:]):
         half = 0.5 * (b - a)
-        k = round(half * width, 6)
+        k = round(half * width, 6)  # rounded: the kernel's points and error are cached by it
         n_s, err_s = _density_points(rough.spectrum, a, b, BAND_TARGET)
         n = max(_kernel_points(k, BAND_TARGET), n_s)
         x, w = _legendre(n)
