@@ -141,6 +141,25 @@ def test_the_yaml_a_job_writes_solves_again(built, tmp_path):
         np.testing.assert_allclose(again["mean"].values, ds["mean"].values, rtol=1e-12)
 
 
+def test_a_job_of_several_cases_writes_each_case_where_it_belongs(tmp_path_factory):
+    """Both cases in one job (cases_per_job 2): each dataset, YAML and log is its own case's."""
+    import xarray as xr
+
+    work, _, run = build(tmp_path_factory, "paired", {**TINY, "cases_per_job": 2})
+    counts = job_counts(run.stdout + run.stderr)
+    assert {r: n for r, n in counts.items() if r.startswith("solve_")} == {"solve_high_speed_two_span_0": 1}
+    folder = work / "results" / "cases" / "high_speed_two_span"
+    speeds = {}
+    for case in CASES:
+        with xr.open_dataset(folder / f"{case}.nc") as ds:
+            assert ds.attrs["case_name"] == case
+            speeds[case] = json.loads(ds.attrs["case_json"])["f_v"]
+        assert yaml.safe_load((folder / f"{case}.yaml").read_text())["f_v"] == speeds[case]
+        log = (work / "results" / "logs" / "cases" / "high_speed_two_span" / f"{case}.log").read_text()
+        assert log.startswith(f"solved high_speed_two_span/{case}:")
+    assert speeds == {"l0.50_fv0.08": 0.08, "l0.50_fv0.12": 0.12}
+
+
 def test_second_run_has_nothing_to_do(built):
     work, cfg, _ = built
     run = snakemake(work, "--cores", "2", "--dry-run", configfile=cfg)
