@@ -303,10 +303,7 @@ class PseudoExcitation:
         cache: dict[int, tuple] = {}
         buf = np.empty((chunk, nx, 2 * drive.K))
         mbuf = np.empty((chunk, nx))
-        # the chunk's inputs, allocated once: a fresh (chunk, nx, 2K) array per chunk costs page
-        # faults comparable to its products
-        U = np.empty((chunk, nx, 2 * drive.K))
-        U_mid = np.empty((chunk, nx, 2 * drive.K))
+        U = np.empty((chunk, nx, 2 * drive.K))  # the chunk's inputs, allocated once
         for s0 in range(seg.i0, seg.i1, chunk):
             s1 = min(s0 + chunk, seg.i1)
             c = s1 - s0
@@ -316,23 +313,15 @@ class PseudoExcitation:
             Fxx = np.ascontiguousarray(F[:, :nx, :nx])
             HBx = V[:, lay["HB"]].reshape(c, n, N)[:, :nx]
             keys = np.round((self.grid[s0 + 1:s1 + 1] - self.grid[s0:s1]) * 1e13).astype(np.int64)
-            distinct = np.unique(keys)
-            for key in distinct:
+            for key in np.unique(keys):
+                sel = np.flatnonzero(keys == key)
                 if key not in cache:
                     w0, w1, rot = drive.weights[key]
                     cache[key] = (np.ascontiguousarray((Yh + w0 * BW).view(np.float64)),
                                   np.ascontiguousarray((w1 * W).view(np.float64)), rot)
-            if len(distinct) == 1:  # one step length in the chunk: the products in place
-                u0, u1, _ = cache[distinct[0]]
-                np.matmul(F[:, :nx, hb], u0, out=U[:c])  # F_xh (Y_h + h w0 B W), node 0
-                np.matmul(HBx, u1, out=U_mid[:c])  # (H B)_x, the midpoint; B has no x rows
-                U[:c] += U_mid[:c]
-            else:
-                for key in distinct:
-                    sel = np.flatnonzero(keys == key)
-                    u0, u1, _ = cache[key]
-                    U[sel] = F[sel][:, :nx, hb] @ u0
-                    U[sel] += HBx[sel] @ u1
+                u0, u1, _ = cache[key]
+                U[sel] = F[sel][:, :nx, hb] @ u0  # F_xh (Y_h + h w0 B W), node 0
+                U[sel] += HBx[sel] @ u1  # (H B)_x, the midpoint; B has no x rows
             gamma = (V[:, lay["gamma"]] * seg.table.gamma_scale[0])[:, :nx] if record else None
             outs = []
             for j in range(c):

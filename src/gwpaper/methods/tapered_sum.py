@@ -127,8 +127,7 @@ def _density_points(S, a: float, b: float, target: float) -> tuple[int, float]:
 
 def band_rule(rough, width: float) -> tuple[np.ndarray, np.ndarray, float]:
     """Nodes and weights of composite Gauss-Legendre on the band of an analytic spectrum
-    for a window of ``width`` (module docstring), and the rule's error estimate. Cached: a
-    roughness model is compared by identity, and the solve's rerun asks for the same rule."""
+    for a window of ``width`` (module docstring), and the rule's error estimate."""
     lo, hi = rough.band
     cap = 2.0 * math.pi * BAND_PANEL_CYCLES / width
     edges = [lo]
@@ -326,7 +325,8 @@ def tapered_sum(model: Model, pseudo, rows_for, index_for, n_rows: int, toleranc
 
 def _band_sum(model: Model, pseudo, rows_for, index_for, n_rows: int, width: float, tracking: str) -> FrequencySum:
     """The sum over an analytic spectrum's band by :func:`band_rule`, units starting at rest: one
-    pass, the feedthrough exact as in the tapered sum."""
+    pass, the feedthrough exact as in the tapered sum. Its cutoff is the band's top, its
+    spacing the widest gap between nodes."""
     omega, w, error = band_rule(model.roughness, width)
     acc = _Accumulator(len(pseudo.tau), n_rows, 0)
     Q, Oinv = _lag_covariance(model, width if tracking == "on_beam" else math.inf)
