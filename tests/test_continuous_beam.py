@@ -1,7 +1,7 @@
 """Continuous beams of any spans (gwpaper.model.continuous) against the closed-form beams
-of one and two spans, an independent finite-element model written here (Hermite cubic
-Euler-Bernoulli elements, consistent mass, scipy.linalg.eigh), quadrature and finite
-differences."""
+of one and two spans, an independent finite-element model (the verification study's:
+Hermite cubic Euler-Bernoulli elements, consistent mass, scipy.linalg.eigh; nothing of
+model.continuous), quadrature and finite differences."""
 from __future__ import annotations
 
 import numpy as np
@@ -12,33 +12,9 @@ from gwpaper.errors import InputError
 from gwpaper.model.beam import influence_line, make_beam, support_moment
 from gwpaper.model.continuous import (continuous_beam, continuous_influence_line, mode_count,
                                       support_moments)
+from gwpaper.studies.verification.structures import fe_model
 
 UNEQUAL = [1.0, 1.25, 1.0]
-
-
-def fe_model(spans, per_unit):
-    """Hermite cubic elements (EI = mbar = 1, lengths in L): (K, M) with the supports'
-    deflections removed, the node positions and the index of each kept dof (w, theta)."""
-    nodes = [0.0]
-    for l in spans:
-        n = max(2, int(round(per_unit * l)))
-        nodes += list(nodes[-1] + l * np.arange(1, n + 1) / n)
-    nodes = np.array(nodes)
-    ndof = 2 * len(nodes)
-    K, M = np.zeros((ndof, ndof)), np.zeros((ndof, ndof))
-    for e in range(len(nodes) - 1):
-        h = nodes[e + 1] - nodes[e]
-        k = np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
-                      [-12, -6 * h, 12, -6 * h], [6 * h, 2 * h * h, -6 * h, 4 * h * h]]) / h**3
-        m = h / 420 * np.array([[156, 22 * h, 54, -13 * h], [22 * h, 4 * h * h, 13 * h, -3 * h * h],
-                                [54, 13 * h, 156, -22 * h], [-13 * h, -3 * h * h, -22 * h, 4 * h * h]])
-        idx = slice(2 * e, 2 * e + 4)
-        K[idx, idx] += k
-        M[idx, idx] += m
-    supports = np.concatenate([[0.0], np.cumsum(spans)])
-    fixed = [2 * int(np.argmin(abs(nodes - s))) for s in supports]
-    keep = np.setdiff1d(np.arange(ndof), fixed)
-    return K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], nodes, keep
 
 
 def fe_modes(spans, per_unit, count):

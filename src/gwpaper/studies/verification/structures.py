@@ -51,15 +51,17 @@ SPEED_TRAIN, SPEED_MODES = "HSLM-A1", 3
 
 
 # ------------------------------------------------------------------------ unequal spans
-def fe_frequencies(spans, per_unit: int, count: int) -> np.ndarray:
-    """beta_i L (omega_i = (beta_i L)^2 with EI = mbar = L = 1) of the lowest ``count`` modes of
-    the Hermite cubic finite-element beam on point supports (module docstring)."""
+def fe_model(spans, per_unit: int):
+    """Hermite cubic Euler-Bernoulli elements, consistent mass (EI = mbar = 1, lengths in L),
+    about ``per_unit`` per unit length, on point supports: (K, M) with the supports'
+    deflections removed, the node positions and the index of each kept dof (w, theta)."""
     nodes = [0.0]
     for length in spans:
         n = max(2, int(round(per_unit * length)))
         nodes += list(nodes[-1] + length * np.arange(1, n + 1) / n)
     nodes = np.array(nodes)
-    K, M = np.zeros((2 * len(nodes),) * 2), np.zeros((2 * len(nodes),) * 2)
+    ndof = 2 * len(nodes)
+    K, M = np.zeros((ndof, ndof)), np.zeros((ndof, ndof))
     for e in range(len(nodes) - 1):
         h = nodes[e + 1] - nodes[e]
         k = np.array([[12, 6 * h, -12, 6 * h], [6 * h, 4 * h * h, -6 * h, 2 * h * h],
@@ -69,9 +71,15 @@ def fe_frequencies(spans, per_unit: int, count: int) -> np.ndarray:
         K[2 * e:2 * e + 4, 2 * e:2 * e + 4] += k
         M[2 * e:2 * e + 4, 2 * e:2 * e + 4] += m
     supports = np.concatenate([[0.0], np.cumsum(spans)])
-    keep = np.setdiff1d(np.arange(2 * len(nodes)), [2 * int(np.argmin(abs(nodes - s))) for s in supports])
-    w2 = scipy.linalg.eigh(K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], eigvals_only=True,
-                           subset_by_index=[0, count - 1])
+    keep = np.setdiff1d(np.arange(ndof), [2 * int(np.argmin(abs(nodes - s))) for s in supports])
+    return K[np.ix_(keep, keep)], M[np.ix_(keep, keep)], nodes, keep
+
+
+def fe_frequencies(spans, per_unit: int, count: int) -> np.ndarray:
+    """beta_i L (omega_i = (beta_i L)^2 with EI = mbar = L = 1) of the lowest ``count`` modes of
+    :func:`fe_model`."""
+    K, M, _, _ = fe_model(spans, per_unit)
+    w2 = scipy.linalg.eigh(K, M, eigvals_only=True, subset_by_index=[0, count - 1])
     return np.sqrt(np.sqrt(w2))
 
 
