@@ -29,13 +29,6 @@ from gwpaper.model.case import output_times
 from gwpaper.studies.verification.interfaces import flexible_case, rigid_ground_case
 from reference_rows import BEAM, as_dataset as _as_dataset, row as _row  # tests/reference_rows.py
 
-NEW = []  # the new cases: marked xfail (strict) until the solver had them
-
-
-def _new(*values):
-    return pytest.param(*values)
-
-
 @pytest.mark.parametrize("case", [
     {"vehicles": {"count": 2, "length": 0.5}, "output_points": 101},
     {"vehicles": {"count": 2, "length": 0.5}, "roughness": {"lag": "exact"}, "output_points": 101},
@@ -52,11 +45,11 @@ def test_zero_dashpot_and_contact_mass_reproduce_todays_results(case):
 
 
 RIGID = [("spring", "first_order", "exact"), ("spring", "first_order", "correlated_noise"),
-         _new("spring", "second_order", "exact"), _new("spring", "cascade", "exact"), _new("spring", "fra6", "exact"),
-         _new("spring_dashpot", "second_order", "exact"), _new("spring_dashpot", "cascade", "exact"),
-         _new("spring_dashpot", "fra6", "exact"), _new("contact_mass", "cascade", "exact"),
-         _new("contact_mass", "fra6", "exact"), _new("spring", "cascade", "correlated_noise"),
-         _new("contact_mass", "cascade", "correlated_noise")]
+         ("spring", "second_order", "exact"), ("spring", "cascade", "exact"), ("spring", "fra6", "exact"),
+         ("spring_dashpot", "second_order", "exact"), ("spring_dashpot", "cascade", "exact"),
+         ("spring_dashpot", "fra6", "exact"), ("contact_mass", "cascade", "exact"),
+         ("contact_mass", "fra6", "exact"), ("spring", "cascade", "correlated_noise"),
+         ("contact_mass", "cascade", "correlated_noise")]
 
 
 @pytest.mark.parametrize("interface,roughness,lag", RIGID)
@@ -76,9 +69,9 @@ def test_one_unit_on_rigid_ground_has_the_frequency_domain_sigma(interface, roug
     np.testing.assert_allclose(body[late], ref["body_acc"].value, rtol=1e-2)
 
 
-MONTE_CARLO = [("spring", "first_order", 2, 20261222), _new("spring", "second_order", 2, 20261230),
-               _new("spring", "second_order", 8, 20261231), _new("contact_mass", "fra6", 2, 20261232),
-               _new("contact_mass", "fra6", 8, 20261233)]
+MONTE_CARLO = [("spring", "first_order", 2, 20261222), ("spring", "second_order", 2, 20261230),
+               ("spring", "second_order", 8, 20261231), ("contact_mass", "fra6", 2, 20261232),
+               ("contact_mass", "fra6", 8, 20261233)]
 
 
 @pytest.mark.parametrize("interface,roughness,count,seed", MONTE_CARLO)
@@ -109,7 +102,7 @@ def test_exact_lag_moments_match_the_montecarlo(interface, roughness, count, see
         assert np.all(var[~on] <= 1e-12 * np.max(var)), name
 
 
-@pytest.mark.parametrize("interface", ["spring", _new("spring_dashpot"), _new("contact_mass")])
+@pytest.mark.parametrize("interface", ["spring", ("spring_dashpot"), ("contact_mass")])
 def test_the_moving_contact_terms_give_the_direct_integrations_mean(interface):
     """Two units with a dashpot (V phi' y) and a contact mass (2 V phi' y', V^2 phi'' y, the
     time-varying mass matrix) on the flexible two-span beam, smooth surface: the solver's mean

@@ -1,5 +1,6 @@
 """rules solve_<study>_<k>: cases of one study -> results/cases/{study}/{case}.nc (+ .yaml, + log)."""
 import time
+from pathlib import Path
 
 from gwpaper.errors import report_to_log
 
@@ -10,7 +11,7 @@ from gwpaper.studies.cases import read_fit, solve_case, write_case_yaml
 from gwpaper.studies.expand import fit_name
 
 sm = snakemake  # noqa: F821
-fits = {p.split("/")[-1][: -len(".json")]: read_fit(p) for p in sm.input.fits}
+fits = {Path(p).stem: read_fit(p) for p in sm.input.fits}  # results/roughness/{fit}.json
 for case, meta, nc, yml, log in zip(sm.params.cases, sm.params.meta, sm.output.nc, sm.output.case, sm.log.cases):
     start = time.perf_counter()
     what = f"rule {sm.rule} (study={meta['study']}, case={meta['case']})"

@@ -279,8 +279,8 @@ def continuous_beam(spans: Sequence[float], modes: int, damping: float | Sequenc
     supports = np.concatenate([[0.0], np.cumsum(lengths)])
     beta, coef, series = _exact_modes(tuple(float(x) for x in lengths), modes)
     return ContinuousBeam(supports=_frozen(supports), frequencies=_frozen((beta / beta[0]) ** 2), damping=xi,
-                          beta1_L=float(beta[0]), span_lengths=_frozen(lengths), beta=_frozen(beta),
-                          coef=_frozen(coef), series=series)
+                          beta1_L=float(beta[0]), span_lengths=_frozen(lengths), beta=beta,
+                          coef=coef, series=series)  # the cached modes are read-only already
 
 
 # --------------------------------------------------------------------------- statics
